@@ -1,0 +1,102 @@
+#ifndef spall_efg_particle_cloud_h
+#define spall_efg_particle_cloud_h
+
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <spall/base/config.h>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace Spall
+{
+  namespace EFG
+  {
+    /** Boundary id of a particle-cell face that lies inside the body. */
+    constexpr unsigned int interior_face = std::numeric_limits<unsigned int>::max();
+
+    /**
+     * The reference configuration of a set of particles as a generator
+     * (lattice, mesh elements) produces it: each particle is the centroid of
+     * a cell, and the cell's boundary is given by quadrature points with
+     * area-weighted outward normals. Stabilised conforming nodal integration
+     * (SCNI) smooths the shape function gradients over these cells, and the
+     * boundary faces carry boundary conditions.
+     *
+     * Invariants: the cells tile the body without overlap; a face shared by
+     * two cells appears in both with the same points and opposite normals
+     * (so the discrete divergence theorem holds exactly and SCNI passes the
+     * patch test); for each cell, sum_q x_q (x) n_q w_q = V_cell I for the
+     * in-plane coordinates.
+     *
+     * In 2D the coordinates are (x, y) in plane strain and (r, z) in the
+     * axisymmetric case; cell_area is then the area in that plane.
+     */
+    template <int dim>
+    struct ParticleCloud
+    {
+      /** Reference positions: the cell centroids. Units: m. */
+      std::vector<dealii::Point<dim>> position;
+      /**
+       * Measure of each cell in the model's own coordinates: volume in 3D,
+       * area in 2D (plane strain: per unit thickness; axisymmetric: in the
+       * meridian plane). Units: m^3 or m^2.
+       */
+      std::vector<double> cell_measure;
+      /** Characteristic particle spacing (cell size). Units: m. */
+      std::vector<double> spacing;
+      /** Material id of each particle (from the mesh; 0 for lattices). */
+      std::vector<unsigned int> material_id;
+
+      /** CSR offsets into the face arrays: particle I owns entries
+       * [face_start[I], face_start[I+1]). Size n_particles()+1. */
+      std::vector<unsigned int> face_start = {0};
+      /** Quadrature points on the cell boundaries. Units: m. */
+      std::vector<dealii::Point<dim>> face_point;
+      /** Outward unit normal times quadrature weight (area or length of
+       * the face share). Units: m^2 (3D) or m (2D). */
+      std::vector<dealii::Tensor<1, dim>> face_weighted_normal;
+      /** Boundary id of each face point, or interior_face. */
+      std::vector<unsigned int> face_boundary_id;
+
+      /** Human-readable description of where the particles came from. */
+      std::string description;
+
+      unsigned int
+      n_particles() const
+      {
+        return position.size();
+      }
+
+      /** Append one particle; its faces are added with add_face_point(). */
+      void
+      add_particle(const dealii::Point<dim> &x,
+                   const double              measure,
+                   const double              h,
+                   const unsigned int        material = 0)
+      {
+        position.push_back(x);
+        cell_measure.push_back(measure);
+        spacing.push_back(h);
+        material_id.push_back(material);
+        face_start.push_back(face_start.back());
+      }
+
+      /** Add a face quadrature point to the particle added last. */
+      void
+      add_face_point(const dealii::Point<dim>     &x,
+                     const dealii::Tensor<1, dim> &weighted_normal,
+                     const unsigned int            boundary_id)
+      {
+        face_point.push_back(x);
+        face_weighted_normal.push_back(weighted_normal);
+        face_boundary_id.push_back(boundary_id);
+        ++face_start.back();
+      }
+    };
+  } // namespace EFG
+} // namespace Spall
+
+#endif

@@ -1,0 +1,62 @@
+#ifndef spall_efg_particle_generator_h
+#define spall_efg_particle_generator_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+
+#include <spall/base/idealization.h>
+#include <spall/efg/particle_cloud.h>
+
+#include <string>
+#include <vector>
+
+namespace Spall
+{
+  namespace EFG
+  {
+    /** Parameters of subsection "Geometry": where the particles are. */
+    struct GeometryParameters
+    {
+      enum class Region
+      {
+        box,
+        cylinder,
+        mesh
+      };
+      Region              region  = Region::box;
+      double              spacing = 0.01;
+      std::vector<double> lower_corner, upper_corner;
+      std::vector<double> base_center;
+      unsigned int        axis   = 2;
+      double              radius = 0, length = 0;
+      std::string         mesh_file;
+      double              mesh_size = 0;
+
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+
+      /**
+       * Read and check the entries for a model of dimension @p dim. A
+       * relative mesh file name is taken relative to @p scene_directory
+       * when the file exists there, else relative to the working directory.
+       */
+      void
+      parse_parameters(dealii::ParameterHandler &prm,
+                       const unsigned int        dim,
+                       const std::string        &scene_directory);
+    };
+
+    /**
+     * Create the particles the geometry parameters describe. Throws
+     * InputError naming the responsible entry (a missing or invalid mesh,
+     * an empty region).
+     */
+    template <int dim>
+    ParticleCloud<dim>
+    make_particle_cloud(const GeometryParameters &geometry,
+                        const Idealization        idealization,
+                        const unsigned int        face_quadrature_points);
+  } // namespace EFG
+} // namespace Spall
+
+#endif

@@ -1,0 +1,242 @@
+#ifndef spall_efg_subdomain_h
+#define spall_efg_subdomain_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <spall/base/config.h>
+#include <spall/base/idealization.h>
+#include <spall/efg/kernel.h>
+#include <spall/efg/particle_cloud.h>
+#include <spall/material/interface.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace Spall
+{
+  namespace EFG
+  {
+    /** The zero-energy-mode control added to nodal integration. */
+    enum class Stabilization
+    {
+      /** Stabilised conforming nodal integration alone. */
+      none,
+      /**
+       * A pair penalty on the part of the relative displacement of two
+       * neighbours that the particle's smoothed gradient does not explain
+       * (in the spirit of Ganzenmüller's hourglass control), derived from a
+       * potential so that it conserves energy and its energy is exact. It
+       * vanishes for linear fields, so the patch test is unaffected.
+       */
+      pair_penalty
+    };
+
+    /** Parameters of subsection "EFG". */
+    struct Parameters
+    {
+      KernelType    kernel                    = KernelType::exponential;
+      double        exponential_shape         = 0.3;
+      double        dilation                  = 1.6;
+      Stabilization stabilization             = Stabilization::pair_penalty;
+      double        stabilization_coefficient = 0.05;
+      unsigned int  face_quadrature_points    = 1;
+
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /**
+     * Sparse rows of a shape-function operator: row r has entries
+     * [start[r], start[r+1]) with node index node[k] and coefficient.
+     */
+    template <typename Coefficient>
+    struct CSRRows
+    {
+      std::vector<unsigned int> start = {0};
+      std::vector<index_type>   node;
+      std::vector<Coefficient>  coefficient;
+
+      unsigned int
+      n_rows() const
+      {
+        return start.size() - 1;
+      }
+    };
+
+    /**
+     * The EFG subdomain (DESIGN.md §3): particles with a Lagrangian kernel,
+     * MLS shape functions and SCNI gradients precomputed in CSR form, lumped
+     * masses, and the internal force of the total Lagrangian formulation,
+     * F_I = I + sum_J u_J (x) G_IJ, f_J = -sum_I V_I P_I G_IJ, evaluated on
+     * all threads.
+     *
+     * The degrees of freedom are the nodal parameters u_J of the MLS
+     * approximation, not the physical displacement at the particle, which
+     * is sum_J N_J(X_I) u_J (physical_displacement()).
+     */
+    template <int dim>
+    class Subdomain
+    {
+    public:
+      using Vector = std::vector<dealii::Tensor<1, dim>>;
+
+      Subdomain(const Parameters          &parameters,
+                const Idealization         idealization,
+                const Material::Interface &material,
+                ParticleCloud<dim>       &&cloud);
+
+      /**
+       * Neighbour search, MLS shape functions at the particles and on the
+       * cell faces, SCNI gradients, masses. Throws InputError naming
+       * "EFG/Dilation" when the supports are too small for the basis.
+       */
+      void
+      setup();
+
+      unsigned int
+      n_particles() const
+      {
+        return cloud.n_particles();
+      }
+
+      /** Average number of entries per gradient row (neighbours). */
+      double
+      mean_neighbors() const;
+
+      /** Bytes held per particle by the subdomain's arrays. */
+      double
+      bytes_per_particle() const;
+
+      const ParticleCloud<dim> &
+      particles() const
+      {
+        return cloud;
+      }
+
+      /** Physical volume of each particle (2 pi r A axisymmetric). */
+      const std::vector<double> &
+      volume() const
+      {
+        return particle_volume;
+      }
+
+      /** Lumped mass of each particle. Units: kg. */
+      const std::vector<double> &
+      mass() const
+      {
+        return lumped_mass;
+      }
+
+      /** Nodal displacement parameters u_J. Units: m. */
+      Vector displacement;
+      /** Nodal velocity parameters v_J. Units: m/s. */
+      Vector velocity;
+
+      /**
+       * Internal force (with the sign of an applied force, i.e. minus the
+       * resisting force) for the current displacement, after a material
+       * update over @p dt. With @p probe the material state, F and P are
+       * left unchanged (for the eigenvalue estimate).
+       * Returns the stabilisation energy of the current configuration.
+       */
+      double
+      compute_forces(const double dt, Vector &force, const bool probe = false);
+
+      /**
+       * Estimate of the largest eigenvalue of M^-1 K at the current state by
+       * power iteration with a Rayleigh quotient (it converges from below).
+       * Units: 1/s^2.
+       */
+      double
+      max_eigenvalue_estimate(const unsigned int iterations);
+
+      /** Largest current material wave speed over all particles. */
+      double
+      max_wave_speed() const;
+
+      /**
+       * Rows of shape function values at the points @p x: the physical
+       * value of a nodal field at x_r is sum_k coefficient[k] u_node[k].
+       * Throws InputError if a point is covered by too few nodes.
+       */
+      CSRRows<double>
+      shape_values_at(const std::vector<dealii::Point<dim>> &x) const;
+
+      /** Physical displacement at the particles. */
+      Vector
+      physical_displacement() const;
+      /** Physical velocity at the particles. */
+      Vector
+      physical_velocity() const;
+
+      /** Deformation gradient of each particle at the last force call. */
+      const std::vector<Material::Tensor2> &
+      deformation_gradient() const
+      {
+        return F;
+      }
+      /** First Piola-Kirchhoff stress of each particle. Units: Pa. */
+      const std::vector<Material::Tensor2> &
+      first_piola_stress() const
+      {
+        return P;
+      }
+      /** Material state, n_state_variables() per particle. */
+      const std::vector<double> &
+      material_state() const
+      {
+        return state;
+      }
+
+      /** Current position X_I + u(X_I) of each particle, padded to 3. */
+      std::vector<std::array<double, 3>>
+      current_positions() const;
+
+      /** Physical volume of the body (sum of particle volumes). */
+      double
+      total_volume() const;
+
+    private:
+      /** Forces of the particles [begin, end) into @p force. */
+      void
+      process_block(const unsigned int begin,
+                    const unsigned int end,
+                    const double       dt,
+                    const bool         probe,
+                    Vector            &force,
+                    double            &stabilization_energy);
+
+      const Parameters           parameters;
+      const Idealization         idealization;
+      const Material::Interface &material;
+      ParticleCloud<dim>         cloud;
+
+      std::vector<double> particle_volume;
+      std::vector<double> lumped_mass;
+      /** Stabilisation stiffness factor of each particle. Units: N m. */
+      std::vector<double> stabilization_factor;
+
+      /** SCNI gradients G_IJ (row I) and values N_J(X_I) (same pattern). */
+      CSRRows<dealii::Tensor<1, dim>> gradient;
+      std::vector<double>             value;
+
+      std::vector<Material::Tensor2> F;
+      std::vector<Material::Tensor2> P;
+      std::vector<double>            state;
+      unsigned int                   n_state;
+
+      /** Per-block force buffers (deterministic for a fixed block count). */
+      std::vector<Vector> block_force;
+      /** Per-block range of nodes touched by the block's scatter. */
+      std::vector<std::pair<unsigned int, unsigned int>> block_touched;
+      std::vector<unsigned int>                          block_start;
+    };
+  } // namespace EFG
+} // namespace Spall
+
+#endif

@@ -1,0 +1,185 @@
+#ifndef spall_material_interface_h
+#define spall_material_interface_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/tensor.h>
+
+#include <spall/base/config.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace Spall
+{
+  struct Effects;
+
+  namespace Material
+  {
+    /**
+     * Material points always work with 3x3 tensors: plane strain carries
+     * F_zz = 1 and the axisymmetric case F_θθ = r/R, so one implementation of
+     * a model serves 2D and 3D alike and the out-of-plane stress is exact.
+     */
+    using Tensor2 = dealii::Tensor<2, 3, double>;
+
+    /**
+     * A contiguous batch of material points updated in one call. Batching
+     * keeps the virtual dispatch out of the per-point loop and lets a model
+     * vectorise.
+     */
+    struct PointBatch
+    {
+      /** Number of points in the batch. */
+      std::size_t n = 0;
+      /** Deformation gradient at the end of the step, t_{n+1}. */
+      const Tensor2 *F = nullptr;
+      /** Deformation gradient at the start of the step, t_n. */
+      const Tensor2 *F_old = nullptr;
+      /** Time step t_{n+1} - t_n. Units: s. */
+      double dt = 0;
+      /**
+       * Characteristic length of each point (particle or element size), for
+       * crack-band regularisation. Units: m. May be nullptr for models that
+       * do not need it.
+       */
+      const double *characteristic_length = nullptr;
+      /**
+       * State variables, n * n_state_variables() doubles, point-major. Holds
+       * the state at t_n on entry and at t_{n+1} on exit.
+       */
+      double *state = nullptr;
+      /** Output: first Piola-Kirchhoff stress at t_{n+1}. Units: Pa. */
+      Tensor2 *P = nullptr;
+    };
+
+    /**
+     * The interface every material model implements, for FE quadrature
+     * points and EFG integration points alike (DESIGN.md §2).
+     */
+    class Interface
+    {
+    public:
+      virtual ~Interface() = default;
+
+      /**
+       * Read this model's parameters. Called inside subsection
+       * "Material/<Model name>"; the model's static declare_parameters()
+       * declared them there.
+       */
+      virtual void
+      parse_parameters(dealii::ParameterHandler &prm) = 0;
+
+      /** Mass density in the reference configuration. Units: kg/m^3. */
+      virtual double
+      reference_density() const = 0;
+
+      /** Number of doubles of state per material point. */
+      virtual unsigned int
+      n_state_variables() const
+      {
+        return 0;
+      }
+
+      /** Names of the state variables, for output (e.g. "damage"). */
+      virtual std::vector<std::string>
+      state_variable_names() const
+      {
+        return {};
+      }
+
+      /** Set the state of one point to the virgin state. */
+      virtual void
+      initialize_state(double * /*state*/) const
+      {}
+
+      /** Update the points of @p batch: state and stress at t_{n+1}. */
+      virtual void
+      update(const PointBatch &batch) const = 0;
+
+      /**
+       * Largest wave speed of the point in its current state (for the stable
+       * time step). Units: m/s.
+       */
+      virtual double
+      wave_speed(const Tensor2 &F, const double *state) const = 0;
+
+      /**
+       * Largest wave speed of the undeformed virgin material. Units: m/s.
+       */
+      double
+      reference_wave_speed() const;
+
+      /**
+       * Names of the effects of subsection "Effects" that this model can
+       * simulate (e.g. "damage", "rate effect"). The default supports none.
+       */
+      virtual std::vector<std::string>
+      supported_effects() const
+      {
+        return {};
+      }
+
+      /** Tell the model which effects are on. Called before parse. */
+      virtual void
+      set_effects(const Effects & /*effects*/)
+      {}
+    };
+
+    /**
+     * Register a model under @p name. @p declare declares its parameters in
+     * the current subsection, @p create makes one. Used through
+     * SPALL_REGISTER_MATERIAL_MODEL.
+     */
+    void
+    register_material_model(
+      const std::string                                         &name,
+      const std::string                                         &description,
+      const std::function<void(dealii::ParameterHandler &)>     &declare,
+      const std::function<std::unique_ptr<Interface>()>         &create);
+
+    /**
+     * Declare subsection "Material" with "Model name" (the registry's names
+     * listed in its help) and one subsection per registered model.
+     */
+    void
+    declare_parameters(dealii::ParameterHandler &prm);
+
+    /**
+     * Create the model named in subsection "Material", check that it
+     * supports every effect that is on, and parse its parameters. Throws
+     * std::runtime_error with a message naming the entry and what is
+     * allowed.
+     */
+    std::unique_ptr<Interface>
+    create_material_model(dealii::ParameterHandler &prm,
+                          const Effects            &effects);
+
+    /** Names of all registered models. */
+    std::vector<std::string>
+    registered_model_names();
+  } // namespace Material
+} // namespace Spall
+
+/**
+ * Register material model @p classname under @p name (a string) with help
+ * text @p description, at load time of the library.
+ */
+#define SPALL_REGISTER_MATERIAL_MODEL(classname, name, description)        \
+  namespace                                                                \
+  {                                                                        \
+    const bool classname##_registered = [] {                               \
+      ::Spall::Material::register_material_model(                          \
+        name,                                                              \
+        description,                                                       \
+        [](dealii::ParameterHandler &prm) {                                \
+          classname::declare_parameters(prm);                              \
+        },                                                                 \
+        [] { return std::unique_ptr<::Spall::Material::Interface>(         \
+               new classname()); });                                       \
+      return true;                                                         \
+    }();                                                                   \
+  }
+
+#endif

@@ -1,0 +1,99 @@
+#ifndef spall_time_velocity_constraints_h
+#define spall_time_velocity_constraints_h
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <spall/base/config.h>
+
+#include <memory>
+#include <vector>
+
+namespace Spall
+{
+  namespace Time
+  {
+    /**
+     * Linear constraints on nodal velocities, sum_J C_rJ v_J[c_r] = g_r(t),
+     * enforced after each velocity update by Lagrange multipliers with the
+     * lumped mass M: v <- v - M^-1 C^T lambda with (C M^-1 C^T) lambda =
+     * C v - g. The matrix is factorised once (the Lagrangian kernel keeps C
+     * fixed). This imposes essential boundary conditions on the physical
+     * (MLS-interpolated) velocity consistently, and is the mechanism the
+     * bridging-domain coupling reuses.
+     *
+     * Constraints on different components are independent systems.
+     */
+    template <int dim>
+    class VelocityConstraints
+    {
+    public:
+      /**
+       * Add the constraint sum_k coefficient[k] v[node[k]][component] =
+       * target(location, t)[component], with target == nullptr meaning 0.
+       * The function must outlive this object.
+       */
+      void
+      add(const unsigned int              component,
+          const std::vector<index_type>  &node,
+          const std::vector<double>      &coefficient,
+          const dealii::Point<dim>       &location,
+          dealii::Function<dim>          *target);
+
+      /**
+       * Factorise C M^-1 C^T per component. Throws std::runtime_error when
+       * the constraints are linearly dependent (e.g. two constraints at the
+       * same point).
+       */
+      void
+      initialize(const std::vector<double> &mass);
+
+      /** Number of constraints. */
+      unsigned int
+      n_constraints() const
+      {
+        return rows.size();
+      }
+
+      /**
+       * Correct @p velocity so that the constraints hold at time @p t. The
+       * corrections are added to @p correction (which the caller keeps at
+       * zero elsewhere), and the nodes they touch are listed, once each, in
+       * @p touched, so that the caller can account for the reaction
+       * impulses M dv sparsely.
+       */
+      void
+      apply(std::vector<dealii::Tensor<1, dim>> &velocity,
+            const double                          t,
+            std::vector<dealii::Tensor<1, dim>> &correction,
+            std::vector<index_type>             &touched) const;
+
+      ~VelocityConstraints();
+      VelocityConstraints();
+      VelocityConstraints(VelocityConstraints &&) noexcept;
+      VelocityConstraints &
+      operator=(VelocityConstraints &&) noexcept;
+
+    private:
+      struct Row
+      {
+        unsigned int                 component;
+        std::vector<index_type>      node;
+        std::vector<double>          coefficient;
+        dealii::Point<dim>           location;
+        dealii::Function<dim> *target;
+      };
+      std::vector<Row>        rows;
+      std::vector<double>     inverse_mass;
+      /** All nodes any constraint touches, sorted, unique. */
+      std::vector<index_type> constrained_nodes;
+
+      /** Factorisations per component (pimpl keeps Eigen out of here). */
+      struct Factorization;
+      std::vector<std::unique_ptr<Factorization>> factorization;
+    };
+  } // namespace Time
+} // namespace Spall
+
+#endif

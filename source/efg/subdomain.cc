@@ -1,0 +1,897 @@
+#include <spall/base/input_error.h>
+#include <spall/efg/mls.h>
+#include <spall/efg/neighbor_search.h>
+#include <spall/efg/subdomain.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+namespace Spall
+{
+  namespace EFG
+  {
+    void
+    Parameters::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("EFG");
+      {
+        prm.declare_entry("Kernel",
+                          "exponential",
+                          dealii::Patterns::Selection(kernel_type_names()),
+                          "Weight function of the moving least squares "
+                          "approximation: the seed paper's exponential "
+                          "kernel or the C2 cubic spline.");
+        prm.declare_entry("Exponential kernel shape",
+                          "0.3",
+                          dealii::Patterns::Double(0.05, 1.0),
+                          "Shape parameter alpha of the exponential kernel "
+                          "w(q) = (exp(-(q/alpha)^2) - exp(-1/alpha^2)) / "
+                          "(1 - exp(-1/alpha^2)), q = distance / support "
+                          "radius. Dimensionless.");
+        prm.declare_entry(
+          "Dilation",
+          "1.6",
+          dealii::Patterns::Double(0),
+          "Support radius of each particle as a multiple of its spacing. "
+          "The linear basis needs every evaluation point (particle and "
+          "cell-face points) covered by at least dim+1 non-collinear "
+          "supports; about 1.5 to 2.2 is usual. Larger values smooth more "
+          "and cost more neighbours. Dimensionless.");
+        prm.declare_entry(
+          "Stabilization",
+          "pair penalty",
+          dealii::Patterns::Selection("none|pair penalty"),
+          "Control of zero-energy modes of nodal integration on top of "
+          "stabilised conforming nodal integration (SCNI): none, or a "
+          "conservative penalty on the part of each neighbour pair's "
+          "relative displacement that the smoothed gradient does not "
+          "explain (zero for linear fields).");
+        prm.declare_entry("Stabilization coefficient",
+                          "0.05",
+                          dealii::Patterns::Double(0, 10),
+                          "Penalty factor of the pair-penalty "
+                          "stabilisation relative to the p-wave modulus. "
+                          "Dimensionless.");
+        prm.declare_entry("Face quadrature points",
+                          "1",
+                          dealii::Patterns::Integer(1, 2),
+                          "Gauss points per direction on each particle-cell "
+                          "face for the SCNI boundary integrals. 1 passes "
+                          "the patch test on planar faces; 2 is needed for "
+                          "curved (bilinear) faces.");
+      }
+      prm.leave_subsection();
+    }
+
+
+
+    void
+    Parameters::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("EFG");
+      {
+        kernel            = kernel_type_from_name(prm.get("Kernel"));
+        exponential_shape = prm.get_double("Exponential kernel shape");
+        dilation          = prm.get_double("Dilation");
+        if (!(dilation > 0))
+          throw InputError("EFG/Dilation", "the dilation must be positive");
+        stabilization = (prm.get("Stabilization") == "none" ?
+                           Stabilization::none :
+                           Stabilization::pair_penalty);
+        stabilization_coefficient = prm.get_double("Stabilization coefficient");
+        face_quadrature_points    = prm.get_integer("Face quadrature points");
+      }
+      prm.leave_subsection();
+    }
+
+
+
+    namespace
+    {
+      /** Interleave the bits of three 21-bit integers. */
+      std::uint64_t
+      spread_bits(std::uint64_t x)
+      {
+        x &= 0x1fffff;
+        x = (x | x << 32) & 0x1f00000000ffffULL;
+        x = (x | x << 16) & 0x1f0000ff0000ffULL;
+        x = (x | x << 8) & 0x100f00f00f00f00fULL;
+        x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+        x = (x | x << 2) & 0x1249249249249249ULL;
+        return x;
+      }
+
+
+
+      /**
+       * Reorder the particles along a Morton curve so that neighbours in
+       * space are neighbours in memory: the gather and scatter of the step
+       * loop then stay in cache, and thread blocks overlap only at seams.
+       */
+      template <int dim>
+      void
+      sort_along_morton_curve(ParticleCloud<dim> &cloud)
+      {
+        const unsigned int n = cloud.n_particles();
+        if (n < 2)
+          return;
+        dealii::Point<dim> lo = cloud.position[0], hi = cloud.position[0];
+        for (const auto &x : cloud.position)
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              lo[d] = std::min(lo[d], x[d]);
+              hi[d] = std::max(hi[d], x[d]);
+            }
+        double extent = 0;
+        for (unsigned int d = 0; d < dim; ++d)
+          extent = std::max(extent, hi[d] - lo[d]);
+        if (extent == 0)
+          return;
+        std::vector<std::pair<std::uint64_t, unsigned int>> key(n);
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            std::uint64_t code = 0;
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                const auto q = static_cast<std::uint64_t>(
+                  (cloud.position[i][d] - lo[d]) / extent * 2097151.0);
+                code |= spread_bits(q) << d;
+              }
+            key[i] = {code, i};
+          }
+        std::stable_sort(key.begin(), key.end());
+
+        ParticleCloud<dim> sorted;
+        sorted.description = cloud.description;
+        sorted.position.reserve(n);
+        sorted.face_point.reserve(cloud.face_point.size());
+        for (const auto &k : key)
+          {
+            const unsigned int i = k.second;
+            sorted.add_particle(cloud.position[i],
+                                cloud.cell_measure[i],
+                                cloud.spacing[i],
+                                cloud.material_id[i]);
+            for (unsigned int q = cloud.face_start[i];
+                 q < cloud.face_start[i + 1];
+                 ++q)
+              sorted.add_face_point(cloud.face_point[q],
+                                    cloud.face_weighted_normal[q],
+                                    cloud.face_boundary_id[q]);
+          }
+        cloud = std::move(sorted);
+      }
+
+
+
+      template <int dim>
+      std::string
+      point_to_string(const dealii::Point<dim> &x)
+      {
+        std::ostringstream s;
+        s << '(';
+        for (unsigned int d = 0; d < dim; ++d)
+          s << (d ? ", " : "") << x[d];
+        s << ')';
+        return s.str();
+      }
+
+
+
+      /** The identity in 3x3. */
+      Material::Tensor2
+      identity()
+      {
+        Material::Tensor2 I;
+        for (unsigned int d = 0; d < 3; ++d)
+          I[d][d] = 1;
+        return I;
+      }
+    } // namespace
+
+
+
+    template <int dim>
+    Subdomain<dim>::Subdomain(const Parameters          &parameters,
+                              const Idealization         idealization,
+                              const Material::Interface &material,
+                              ParticleCloud<dim>       &&cloud_)
+      : parameters(parameters)
+      , idealization(idealization)
+      , material(material)
+      , cloud(std::move(cloud_))
+      , n_state(material.n_state_variables())
+    {}
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::setup()
+    {
+      const unsigned int n = cloud.n_particles();
+      if (n == 0)
+        throw InputError("Geometry",
+                         "the particle region is empty: no particle was "
+                         "created (check the region's size against the "
+                         "particle spacing)");
+      sort_along_morton_curve(cloud);
+
+      std::vector<double> radius(n);
+      for (unsigned int i = 0; i < n; ++i)
+        radius[i] = parameters.dilation * cloud.spacing[i];
+
+      const NeighborSearch<dim>    search(cloud.position, radius);
+      const MLSShapeFunctions<dim> mls(
+        Kernel{parameters.kernel, parameters.exponential_shape});
+
+      // Rows are built per particle on all threads, then concatenated.
+      struct Row
+      {
+        std::vector<index_type>             node;
+        std::vector<dealii::Tensor<1, dim>> gradient;
+        std::vector<double>                 value;
+      };
+      std::vector<Row> rows(n);
+
+      auto failure = [&](const unsigned int        particle,
+                         const dealii::Point<dim> &x,
+                         const SingularMomentMatrix &e) {
+        std::ostringstream message;
+        message << "EFG/Dilation = " << parameters.dilation
+                << " is too small for the linear MLS basis: at "
+                << point_to_string(x) << " (cell of particle " << particle
+                << " at " << point_to_string(cloud.position[particle])
+                << ") only " << e.n_nonzero_weights()
+                << " supports cover the point, and their moment matrix is "
+                   "singular (reciprocal condition number "
+                << e.reciprocal_condition_number()
+                << "). Increase the dilation (1.5 to 2.2 is usual).";
+        return InputError("EFG/Dilation", message.str());
+      };
+
+      std::exception_ptr first_error;
+      std::mutex         error_mutex;
+      tbb::parallel_for(
+        tbb::blocked_range<unsigned int>(0, n, 256),
+        [&](const tbb::blocked_range<unsigned int> &range) {
+          std::vector<index_type>             neighbors;
+          std::vector<double>                 values;
+          std::vector<std::pair<index_type, dealii::Tensor<1, dim>>> acc;
+          std::vector<std::pair<index_type, double>>                 vals;
+          for (unsigned int i = range.begin(); i < range.end(); ++i)
+            {
+              try
+                {
+                  acc.clear();
+                  vals.clear();
+                  const double inv_measure = 1.0 / cloud.cell_measure[i];
+                  for (unsigned int q = cloud.face_start[i];
+                       q < cloud.face_start[i + 1];
+                       ++q)
+                    {
+                      const dealii::Point<dim> &xq = cloud.face_point[q];
+                      search.find_covering_nodes(xq, neighbors);
+                      try
+                        {
+                          mls.compute(xq,
+                                      neighbors,
+                                      cloud.position,
+                                      radius,
+                                      values,
+                                      nullptr);
+                        }
+                      catch (const SingularMomentMatrix &e)
+                        {
+                          throw failure(i, xq, e);
+                        }
+                      const dealii::Tensor<1, dim> nw =
+                        cloud.face_weighted_normal[q] * inv_measure;
+                      for (unsigned int k = 0; k < neighbors.size(); ++k)
+                        acc.emplace_back(neighbors[k], values[k] * nw);
+                    }
+                  search.find_covering_nodes(cloud.position[i], neighbors);
+                  try
+                    {
+                      mls.compute(cloud.position[i],
+                                  neighbors,
+                                  cloud.position,
+                                  radius,
+                                  values,
+                                  nullptr);
+                    }
+                  catch (const SingularMomentMatrix &e)
+                    {
+                      throw failure(i, cloud.position[i], e);
+                    }
+                  for (unsigned int k = 0; k < neighbors.size(); ++k)
+                    {
+                      vals.emplace_back(neighbors[k], values[k]);
+                      // Make sure the value pattern is part of the row.
+                      acc.emplace_back(neighbors[k], dealii::Tensor<1, dim>());
+                    }
+
+                  std::sort(acc.begin(),
+                            acc.end(),
+                            [](const auto &a, const auto &b) {
+                              return a.first < b.first;
+                            });
+                  Row &row = rows[i];
+                  row.node.clear();
+                  row.gradient.clear();
+                  for (const auto &entry : acc)
+                    if (!row.node.empty() && row.node.back() == entry.first)
+                      row.gradient.back() += entry.second;
+                    else
+                      {
+                        row.node.push_back(entry.first);
+                        row.gradient.push_back(entry.second);
+                      }
+                  row.value.assign(row.node.size(), 0.0);
+                  std::sort(vals.begin(), vals.end());
+                  std::size_t k = 0;
+                  for (const auto &v : vals)
+                    {
+                      while (row.node[k] != v.first)
+                        ++k;
+                      row.value[k] += v.second;
+                    }
+                }
+              catch (...)
+                {
+                  std::lock_guard<std::mutex> lock(error_mutex);
+                  if (!first_error)
+                    first_error = std::current_exception();
+                  return;
+                }
+            }
+        });
+      if (first_error)
+        std::rethrow_exception(first_error);
+
+      gradient.start.assign(n + 1, 0);
+      for (unsigned int i = 0; i < n; ++i)
+        gradient.start[i + 1] = gradient.start[i] + rows[i].node.size();
+      gradient.node.resize(gradient.start[n]);
+      gradient.coefficient.resize(gradient.start[n]);
+      value.resize(gradient.start[n]);
+      tbb::parallel_for(tbb::blocked_range<unsigned int>(0, n, 1024),
+                        [&](const tbb::blocked_range<unsigned int> &range) {
+                          for (unsigned int i = range.begin();
+                               i < range.end();
+                               ++i)
+                            {
+                              const unsigned int s = gradient.start[i];
+                              std::copy(rows[i].node.begin(),
+                                        rows[i].node.end(),
+                                        gradient.node.begin() + s);
+                              std::copy(rows[i].gradient.begin(),
+                                        rows[i].gradient.end(),
+                                        gradient.coefficient.begin() + s);
+                              std::copy(rows[i].value.begin(),
+                                        rows[i].value.end(),
+                                        value.begin() + s);
+                            }
+                        });
+      rows.clear();
+      rows.shrink_to_fit();
+
+      // Physical volumes and lumped masses.
+      particle_volume.resize(n);
+      lumped_mass.resize(n);
+      const double rho = material.reference_density();
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          particle_volume[i] = cloud.cell_measure[i];
+          if (dim == 2 && idealization == Idealization::axisymmetric)
+            {
+              if (!(cloud.position[i][0] > 0))
+                throw InputError("Geometry",
+                                 "axisymmetric particle " + std::to_string(i) +
+                                   " at " + point_to_string(cloud.position[i]) +
+                                   " is not at r > 0: the axisymmetric "
+                                   "region must lie in r >= 0");
+              particle_volume[i] *= 2 * M_PI * cloud.position[i][0];
+            }
+          lumped_mass[i] = rho * particle_volume[i];
+        }
+
+      // Pair-penalty factor: alpha M V_I / n_I, M the p-wave modulus.
+      stabilization_factor.assign(n, 0.0);
+      if (parameters.stabilization == Stabilization::pair_penalty)
+        {
+          const double c = material.reference_wave_speed();
+          const double modulus = rho * c * c;
+          for (unsigned int i = 0; i < n; ++i)
+            {
+              const unsigned int n_pairs =
+                gradient.start[i + 1] - gradient.start[i] - 1;
+              if (n_pairs > 0)
+                stabilization_factor[i] = parameters.stabilization_coefficient *
+                                          modulus * particle_volume[i] /
+                                          n_pairs;
+            }
+        }
+
+      displacement.assign(n, dealii::Tensor<1, dim>());
+      velocity.assign(n, dealii::Tensor<1, dim>());
+      F.assign(n, identity());
+      P.assign(n, Material::Tensor2());
+      state.assign(std::size_t(n) * n_state, 0.0);
+      for (unsigned int i = 0; i < n; ++i)
+        material.initialize_state(state.data() + std::size_t(i) * n_state);
+
+      // Thread blocks: contiguous ranges with their own force buffers.
+      const unsigned int n_blocks =
+        std::max(1u,
+                 std::min<unsigned int>(tbb::info::default_concurrency(),
+                                        n / 64));
+      block_start.resize(n_blocks + 1);
+      for (unsigned int b = 0; b <= n_blocks; ++b)
+        block_start[b] = static_cast<unsigned int>((std::uint64_t(n) * b) /
+                                                   n_blocks);
+      block_touched.assign(n_blocks, {n, 0});
+      block_force.resize(n_blocks > 1 ? n_blocks : 0);
+      for (unsigned int b = 0; b < n_blocks; ++b)
+        {
+          auto &t = block_touched[b];
+          for (unsigned int i = block_start[b]; i < block_start[b + 1]; ++i)
+            {
+              t.first  = std::min(t.first, i);
+              t.second = std::max(t.second, i + 1);
+              for (unsigned int k = gradient.start[i];
+                   k < gradient.start[i + 1];
+                   ++k)
+                {
+                  t.first  = std::min(t.first, gradient.node[k]);
+                  t.second = std::max(t.second, gradient.node[k] + 1);
+                }
+            }
+          if (n_blocks > 1)
+            block_force[b].assign(n, dealii::Tensor<1, dim>());
+        }
+    }
+
+
+
+    template <int dim>
+    double
+    Subdomain<dim>::mean_neighbors() const
+    {
+      return n_particles() ? double(gradient.node.size()) / n_particles() : 0;
+    }
+
+
+
+    template <int dim>
+    double
+    Subdomain<dim>::bytes_per_particle() const
+    {
+      const double n = std::max(1u, n_particles());
+      std::size_t  bytes =
+        gradient.node.capacity() * sizeof(index_type) +
+        gradient.coefficient.capacity() * sizeof(dealii::Tensor<1, dim>) +
+        value.capacity() * sizeof(double) +
+        gradient.start.capacity() * sizeof(unsigned int) +
+        (displacement.capacity() + velocity.capacity()) *
+          sizeof(dealii::Tensor<1, dim>) +
+        (F.capacity() + P.capacity()) * sizeof(Material::Tensor2) +
+        state.capacity() * sizeof(double) +
+        (particle_volume.capacity() + lumped_mass.capacity() +
+         stabilization_factor.capacity()) *
+          sizeof(double) +
+        cloud.position.capacity() * sizeof(dealii::Point<dim>) +
+        (cloud.cell_measure.capacity() + cloud.spacing.capacity()) *
+          sizeof(double) +
+        cloud.material_id.capacity() * sizeof(unsigned int) +
+        cloud.face_point.capacity() *
+          (sizeof(dealii::Point<dim>) + sizeof(dealii::Tensor<1, dim>) +
+           sizeof(unsigned int)) +
+        cloud.face_start.capacity() * sizeof(unsigned int);
+      for (const auto &b : block_force)
+        bytes += b.capacity() * sizeof(dealii::Tensor<1, dim>);
+      return bytes / n;
+    }
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::process_block(const unsigned int begin,
+                                  const unsigned int end,
+                                  const double       dt,
+                                  const bool         probe,
+                                  Vector            &force,
+                                  double            &stabilization_energy)
+    {
+      constexpr unsigned int chunk = 64;
+      Material::Tensor2      Fc[chunk], Pc[chunk];
+      dealii::Tensor<2, dim> Q[chunk];
+      std::vector<double>    scratch_state(probe ? chunk * n_state : 0);
+      const bool axisymmetric =
+        (dim == 2 && idealization == Idealization::axisymmetric);
+      const bool   stabilized = (parameters.stabilization ==
+                               Stabilization::pair_penalty);
+      const auto  *node       = gradient.node.data();
+      const auto  *G          = gradient.coefficient.data();
+      const auto  *u          = displacement.data();
+      auto        *f          = force.data();
+      double       energy     = 0;
+
+      for (unsigned int c0 = begin; c0 < end; c0 += chunk)
+        {
+          const unsigned int nc = std::min(chunk, end - c0);
+
+          // Gather: deformation gradients of the chunk.
+          for (unsigned int i = 0; i < nc; ++i)
+            {
+              const unsigned int     I = c0 + i;
+              dealii::Tensor<2, dim> H;
+              for (unsigned int k = gradient.start[I];
+                   k < gradient.start[I + 1];
+                   ++k)
+                {
+                  const auto &uJ = u[node[k]];
+                  const auto &g  = G[k];
+                  for (unsigned int a = 0; a < dim; ++a)
+                    for (unsigned int b = 0; b < dim; ++b)
+                      H[a][b] += uJ[a] * g[b];
+                }
+              Material::Tensor2 &FI = Fc[i];
+              FI                    = Material::Tensor2();
+              for (unsigned int a = 0; a < dim; ++a)
+                for (unsigned int b = 0; b < dim; ++b)
+                  FI[a][b] = H[a][b];
+              for (unsigned int a = 0; a < 3; ++a)
+                FI[a][a] += 1.0;
+              if (axisymmetric)
+                {
+                  double ur = 0;
+                  for (unsigned int k = gradient.start[I];
+                       k < gradient.start[I + 1];
+                       ++k)
+                    ur += value[k] * u[node[k]][0];
+                  FI[2][2] = 1.0 + ur / cloud.position[I][0];
+                }
+            }
+
+          // Material update of the chunk.
+          Material::PointBatch batch;
+          batch.n     = nc;
+          batch.F     = Fc;
+          batch.F_old = F.data() + c0;
+          batch.dt    = dt;
+          batch.characteristic_length = cloud.spacing.data() + c0;
+          batch.P                     = Pc;
+          if (probe)
+            {
+              std::copy(state.begin() + std::size_t(c0) * n_state,
+                        state.begin() + std::size_t(c0 + nc) * n_state,
+                        scratch_state.begin());
+              batch.state = scratch_state.data();
+            }
+          else
+            batch.state = state.data() + std::size_t(c0) * n_state;
+          material.update(batch);
+
+          // Stabilisation: direct pair forces and the stress-like term Q.
+          if (stabilized)
+            for (unsigned int i = 0; i < nc; ++i)
+              {
+                const unsigned int I = c0 + i;
+                Q[i]                 = dealii::Tensor<2, dim>();
+                const double c_I     = stabilization_factor[I];
+                if (c_I == 0)
+                  continue;
+                dealii::Tensor<2, dim> H;
+                for (unsigned int a = 0; a < dim; ++a)
+                  for (unsigned int b = 0; b < dim; ++b)
+                    H[a][b] = Fc[i][a][b] - (a == b ? 1.0 : 0.0);
+                const auto            &XI = cloud.position[I];
+                dealii::Tensor<1, dim> own;
+                for (unsigned int k = gradient.start[I];
+                     k < gradient.start[I + 1];
+                     ++k)
+                  {
+                    const unsigned int J = node[k];
+                    if (J == I)
+                      continue;
+                    const dealii::Tensor<1, dim> X_IJ =
+                      cloud.position[J] - XI;
+                    const double           c = c_I / X_IJ.norm_square();
+                    dealii::Tensor<1, dim> e = u[J] - u[I] - H * X_IJ;
+                    energy += 0.5 * c * e.norm_square();
+                    e *= c;
+                    f[J] -= e;
+                    own += e;
+                    for (unsigned int a = 0; a < dim; ++a)
+                      for (unsigned int b = 0; b < dim; ++b)
+                        Q[i][a][b] -= e[a] * X_IJ[b];
+                  }
+                f[I] += own;
+              }
+
+          // Scatter: f_J -= (V_I P_I + Q_I) G_IJ.
+          for (unsigned int i = 0; i < nc; ++i)
+            {
+              const unsigned int     I = c0 + i;
+              const double           V = particle_volume[I];
+              dealii::Tensor<2, dim> T;
+              for (unsigned int a = 0; a < dim; ++a)
+                for (unsigned int b = 0; b < dim; ++b)
+                  T[a][b] = V * Pc[i][a][b];
+              if (stabilized)
+                T += Q[i];
+              for (unsigned int k = gradient.start[I];
+                   k < gradient.start[I + 1];
+                   ++k)
+                {
+                  const auto &g  = G[k];
+                  auto       &fJ = f[node[k]];
+                  for (unsigned int a = 0; a < dim; ++a)
+                    {
+                      double s = 0;
+                      for (unsigned int b = 0; b < dim; ++b)
+                        s += T[a][b] * g[b];
+                      fJ[a] -= s;
+                    }
+                }
+              if (axisymmetric)
+                {
+                  const double hoop = V * Pc[i][2][2] / cloud.position[I][0];
+                  for (unsigned int k = gradient.start[I];
+                       k < gradient.start[I + 1];
+                       ++k)
+                    f[node[k]][0] -= hoop * value[k];
+                }
+            }
+
+          if (!probe)
+            {
+              std::copy(Fc, Fc + nc, F.begin() + c0);
+              std::copy(Pc, Pc + nc, P.begin() + c0);
+            }
+        }
+      stabilization_energy = energy;
+    }
+
+
+
+    template <int dim>
+    double
+    Subdomain<dim>::compute_forces(const double dt,
+                                   Vector      &force,
+                                   const bool   probe)
+    {
+      const unsigned int n        = n_particles();
+      const unsigned int n_blocks = block_start.size() - 1;
+      force.resize(n);
+      std::vector<double> energy(n_blocks, 0.0);
+      if (n_blocks == 1)
+        {
+          std::fill(force.begin(), force.end(), dealii::Tensor<1, dim>());
+          process_block(0, n, dt, probe, force, energy[0]);
+          return energy[0];
+        }
+
+      tbb::parallel_for(
+        tbb::blocked_range<unsigned int>(0, n_blocks, 1),
+        [&](const tbb::blocked_range<unsigned int> &range) {
+          for (unsigned int b = range.begin(); b < range.end(); ++b)
+            {
+              auto &buffer = block_force[b];
+              std::fill(buffer.begin() + block_touched[b].first,
+                        buffer.begin() + block_touched[b].second,
+                        dealii::Tensor<1, dim>());
+              process_block(block_start[b],
+                            block_start[b + 1],
+                            dt,
+                            probe,
+                            buffer,
+                            energy[b]);
+            }
+        },
+        tbb::static_partitioner());
+
+      // Reduce in block order, so the sum does not depend on scheduling.
+      tbb::parallel_for(tbb::blocked_range<unsigned int>(0, n, 4096),
+                        [&](const tbb::blocked_range<unsigned int> &range) {
+                          for (unsigned int j = range.begin();
+                               j < range.end();
+                               ++j)
+                            {
+                              dealii::Tensor<1, dim> sum;
+                              for (unsigned int b = 0; b < n_blocks; ++b)
+                                if (j >= block_touched[b].first &&
+                                    j < block_touched[b].second)
+                                  sum += block_force[b][j];
+                              force[j] = sum;
+                            }
+                        });
+      double total = 0;
+      for (const double e : energy)
+        total += e;
+      return total;
+    }
+
+
+
+    template <int dim>
+    double
+    Subdomain<dim>::max_eigenvalue_estimate(const unsigned int iterations)
+    {
+      const unsigned int n = n_particles();
+      // Start from a checkerboard pattern on the particle spacing (close to
+      // the highest mode of a lattice) in every component.
+      Vector z(n);
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          long parity = 0;
+          for (unsigned int d = 0; d < dim; ++d)
+            parity +=
+              std::lround(std::floor(cloud.position[i][d] / cloud.spacing[i]));
+          for (unsigned int d = 0; d < dim; ++d)
+            z[i][d] = ((parity + d) % 2 == 0 ? 1.0 : -1.0) *
+                      (1.0 + 0.1 * std::sin(1.0 + 7.0 * i + d));
+        }
+      double h_min = cloud.spacing[0];
+      for (const double h : cloud.spacing)
+        h_min = std::min(h_min, h);
+
+      const Vector u0 = displacement;
+      Vector       f0, f1;
+      compute_forces(0.0, f0, true);
+      double lambda = 0;
+      for (unsigned int it = 0; it < iterations; ++it)
+        {
+          double zmax = 0;
+          for (const auto &zi : z)
+            zmax = std::max(zmax, zi.norm());
+          const double epsilon = 1e-7 * h_min / zmax;
+          for (unsigned int i = 0; i < n; ++i)
+            displacement[i] = u0[i] + epsilon * z[i];
+          compute_forces(0.0, f1, true);
+          double zKz = 0, zMz = 0, norm = 0;
+          for (unsigned int i = 0; i < n; ++i)
+            {
+              const dealii::Tensor<1, dim> Kz = -(f1[i] - f0[i]) / epsilon;
+              zKz += z[i] * Kz;
+              zMz += lumped_mass[i] * z[i].norm_square();
+              z[i] = Kz / lumped_mass[i];
+              norm = std::max(norm, z[i].norm());
+            }
+          lambda = std::max(lambda, zKz / zMz);
+          if (!(norm > 0))
+            break;
+          for (auto &zi : z)
+            zi /= norm;
+        }
+      displacement = u0;
+      return lambda;
+    }
+
+
+
+    template <int dim>
+    double
+    Subdomain<dim>::max_wave_speed() const
+    {
+      double c = 0;
+      for (unsigned int i = 0; i < n_particles(); ++i)
+        c = std::max(c,
+                     material.wave_speed(F[i],
+                                         state.data() +
+                                           std::size_t(i) * n_state));
+      return c;
+    }
+
+
+
+    template <int dim>
+    CSRRows<double>
+    Subdomain<dim>::shape_values_at(
+      const std::vector<dealii::Point<dim>> &x) const
+    {
+      const unsigned int  n = n_particles();
+      std::vector<double> radius(n);
+      for (unsigned int i = 0; i < n; ++i)
+        radius[i] = parameters.dilation * cloud.spacing[i];
+      const NeighborSearch<dim>    search(cloud.position, radius);
+      const MLSShapeFunctions<dim> mls(
+        Kernel{parameters.kernel, parameters.exponential_shape});
+      CSRRows<double>         rows;
+      std::vector<index_type> neighbors;
+      std::vector<double>     values;
+      for (const auto &p : x)
+        {
+          search.find_covering_nodes(p, neighbors);
+          try
+            {
+              mls.compute(p, neighbors, cloud.position, radius, values, nullptr);
+            }
+          catch (const SingularMomentMatrix &e)
+            {
+              throw InputError("EFG/Dilation",
+                               "EFG/Dilation = " +
+                                 std::to_string(parameters.dilation) +
+                                 " is too small for the linear MLS basis at "
+                                 "the point " +
+                                 point_to_string(p) + " (" +
+                                 std::to_string(e.n_nonzero_weights()) +
+                                 " supports cover it)");
+            }
+          rows.node.insert(rows.node.end(), neighbors.begin(), neighbors.end());
+          rows.coefficient.insert(rows.coefficient.end(),
+                                  values.begin(),
+                                  values.end());
+          rows.start.push_back(rows.node.size());
+        }
+      return rows;
+    }
+
+
+
+    template <int dim>
+    typename Subdomain<dim>::Vector
+    Subdomain<dim>::physical_displacement() const
+    {
+      Vector result(n_particles());
+      for (unsigned int i = 0; i < n_particles(); ++i)
+        for (unsigned int k = gradient.start[i]; k < gradient.start[i + 1];
+             ++k)
+          result[i] += value[k] * displacement[gradient.node[k]];
+      return result;
+    }
+
+
+
+    template <int dim>
+    typename Subdomain<dim>::Vector
+    Subdomain<dim>::physical_velocity() const
+    {
+      Vector result(n_particles());
+      for (unsigned int i = 0; i < n_particles(); ++i)
+        for (unsigned int k = gradient.start[i]; k < gradient.start[i + 1];
+             ++k)
+          result[i] += value[k] * velocity[gradient.node[k]];
+      return result;
+    }
+
+
+
+    template <int dim>
+    std::vector<std::array<double, 3>>
+    Subdomain<dim>::current_positions() const
+    {
+      const Vector                       u = physical_displacement();
+      std::vector<std::array<double, 3>> x(n_particles(), {{0, 0, 0}});
+      for (unsigned int i = 0; i < n_particles(); ++i)
+        for (unsigned int d = 0; d < dim; ++d)
+          x[i][d] = cloud.position[i][d] + u[i][d];
+      return x;
+    }
+
+
+
+    template <int dim>
+    double
+    Subdomain<dim>::total_volume() const
+    {
+      return std::accumulate(particle_volume.begin(),
+                             particle_volume.end(),
+                             0.0);
+    }
+
+
+
+#define INSTANTIATE(dim) template class Subdomain<dim>;
+    SPALL_INSTANTIATE(INSTANTIATE)
+#undef INSTANTIATE
+  } // namespace EFG
+} // namespace Spall

@@ -1,0 +1,240 @@
+#include <deal.II/base/parameter_handler.h>
+
+#include <spall/base/input_error.h>
+#include <spall/material/interface.h>
+#include <spall/scene/effects.h>
+
+#include <algorithm>
+#include <cctype>
+#include <map>
+#include <stdexcept>
+
+namespace Spall
+{
+  namespace Material
+  {
+    namespace
+    {
+      struct RegistryEntry
+      {
+        std::string                                     description;
+        std::function<void(dealii::ParameterHandler &)> declare;
+        std::function<std::unique_ptr<Interface>()>     create;
+      };
+
+      /**
+       * The registry. A function-local static is constructed on first use,
+       * so models registering themselves from static initialisers of other
+       * translation units find it ready whatever the initialisation order.
+       */
+      std::map<std::string, RegistryEntry> &
+      registry()
+      {
+        static std::map<std::string, RegistryEntry> models;
+        return models;
+      }
+
+      /**
+       * Subsection of "Material" that holds the parameters of model @p name:
+       * the name with its first letter capitalised, as every other
+       * subsection of the parameter file ("linear elastic" -> "Linear
+       * elastic", "neo-Hookean" -> "Neo-Hookean").
+       */
+      std::string
+      subsection_name(const std::string &name)
+      {
+        std::string subsection = name;
+        if (!subsection.empty())
+          subsection[0] = static_cast<char>(
+            std::toupper(static_cast<unsigned char>(subsection[0])));
+        return subsection;
+      }
+
+      /** "'a', 'b'" or @p if_empty. */
+      std::string
+      quoted_list(const std::vector<std::string> &names,
+                  const std::string              &if_empty)
+      {
+        if (names.empty())
+          return if_empty;
+        std::string list;
+        for (unsigned int i = 0; i < names.size(); ++i)
+          list += (i == 0 ? "'" : ", '") + names[i] + "'";
+        return list;
+      }
+
+      /** Enters a subsection and leaves it again, also on an exception. */
+      class SubsectionScope
+      {
+      public:
+        SubsectionScope(dealii::ParameterHandler &prm, const std::string &name)
+          : prm(prm)
+        {
+          prm.enter_subsection(name);
+        }
+
+        ~SubsectionScope()
+        {
+          prm.leave_subsection();
+        }
+
+        SubsectionScope(const SubsectionScope &)            = delete;
+        SubsectionScope &operator=(const SubsectionScope &) = delete;
+
+      private:
+        dealii::ParameterHandler &prm;
+      };
+
+      const std::string default_model_name = "linear elastic";
+    } // namespace
+
+
+
+    void
+    register_material_model(
+      const std::string                                     &name,
+      const std::string                                     &description,
+      const std::function<void(dealii::ParameterHandler &)> &declare,
+      const std::function<std::unique_ptr<Interface>()>     &create)
+    {
+      if (name.empty() || name.find('|') != std::string::npos)
+        throw std::logic_error("Material model name '" + name +
+                               "' is empty or contains '|'.");
+      const bool inserted =
+        registry()
+          .emplace(name, RegistryEntry{description, declare, create})
+          .second;
+      if (!inserted)
+        throw std::logic_error("Material model '" + name +
+                               "' is registered twice.");
+    }
+
+
+
+    std::vector<std::string>
+    registered_model_names()
+    {
+      std::vector<std::string> names;
+      for (const auto &entry : registry())
+        names.push_back(entry.first);
+      return names;
+    }
+
+
+
+    void
+    declare_parameters(dealii::ParameterHandler &prm)
+    {
+      const std::vector<std::string> names = registered_model_names();
+      if (names.empty())
+        throw std::logic_error("No material model is registered.");
+
+      std::string selection;
+      std::string help =
+        "The material model, chosen by name. Its parameters are in the "
+        "subsection of \"Material\" named like the model with the first "
+        "letter capitalised (e.g. \"Material/Linear elastic\"). Available "
+        "models:";
+      for (const std::string &name : names)
+        {
+          selection += (selection.empty() ? "" : "|") + name;
+          help += "\n'" + name + "': " + registry().at(name).description;
+        }
+
+      const std::string default_name =
+        registry().count(default_model_name) ? default_model_name : names[0];
+
+      SubsectionScope material(prm, "Material");
+      prm.declare_entry("Model name",
+                        default_name,
+                        dealii::Patterns::Selection(selection),
+                        help);
+      for (const std::string &name : names)
+        {
+          SubsectionScope model(prm, subsection_name(name));
+          registry().at(name).declare(prm);
+        }
+    }
+
+
+
+    std::unique_ptr<Interface>
+    create_material_model(dealii::ParameterHandler &prm, const Effects &effects)
+    {
+      std::string name;
+      {
+        SubsectionScope material(prm, "Material");
+        name = prm.get("Model name");
+      }
+
+      const auto entry = registry().find(name);
+      if (entry == registry().end())
+        throw InputError(
+          "Material/Model name",
+          "Material/Model name = '" + name +
+            "' is not a registered material model. Registered models: " +
+            quoted_list(registered_model_names(), "none") + ".");
+
+      std::unique_ptr<Interface> model = entry->second.create();
+
+      const auto supports = [](const Interface &m, const std::string &effect) {
+        const std::vector<std::string> supported = m.supported_effects();
+        return std::find(supported.begin(), supported.end(), effect) !=
+               supported.end();
+      };
+      for (const std::string &effect : Effects::material_effect_names())
+        if (effects.is_on(effect) && !supports(*model, effect))
+          {
+            std::vector<std::string> capable;
+            for (const auto &other : registry())
+              if (supports(*other.second.create(), effect))
+                capable.push_back(other.first);
+            throw InputError("Effects/" + Effects::entry_name(effect),
+                             "Effects/" + Effects::entry_name(effect) +
+                               " = true, but material model '" + name +
+                               "' cannot simulate " + effect +
+                               "; models that can: " +
+                               quoted_list(capable, "none yet") + ".");
+          }
+
+      model->set_effects(effects);
+
+      const std::string subsection = subsection_name(name);
+      SubsectionScope   material(prm, "Material");
+      SubsectionScope   model_scope(prm, subsection);
+      // A model names the entry it refuses relative to its subsection, and
+      // starts its message with that name; prefix both with the path.
+      const std::string path = "Material/" + subsection;
+      try
+        {
+          model->parse_parameters(prm);
+        }
+      catch (const InputError &error)
+        {
+          throw InputError(error.entry().empty() ? path
+                                                 : path + "/" + error.entry(),
+                           path + "/" + error.what());
+        }
+      catch (const std::runtime_error &error)
+        {
+          throw InputError(path, "In subsection " + path + ": " + error.what());
+        }
+      return model;
+    }
+
+
+
+    double
+    Interface::reference_wave_speed() const
+    {
+      std::vector<double> state(n_state_variables());
+      if (!state.empty())
+        initialize_state(state.data());
+
+      Tensor2 identity;
+      for (unsigned int d = 0; d < 3; ++d)
+        identity[d][d] = 1.;
+      return wave_speed(identity, state.data());
+    }
+  } // namespace Material
+} // namespace Spall

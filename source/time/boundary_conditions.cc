@@ -1,0 +1,497 @@
+#include <deal.II/base/utilities.h>
+
+#include <spall/base/input_error.h>
+#include <spall/time/boundary_conditions.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+namespace Spall
+{
+  namespace Time
+  {
+    void
+    BoundaryConditionParameters::declare_parameters(
+      dealii::ParameterHandler &prm)
+    {
+      const auto ids = dealii::Patterns::List(dealii::Patterns::Integer(0));
+      prm.enter_subsection("Boundary conditions");
+      {
+        prm.declare_entry("Fixed boundaries",
+                          "",
+                          ids,
+                          "Boundary ids where the velocity is zero in all "
+                          "components.");
+        prm.declare_entry("Symmetry boundaries",
+                          "",
+                          ids,
+                          "Boundary ids of symmetry planes (normal velocity "
+                          "zero); each must be a plane normal to a "
+                          "coordinate axis.");
+        prm.declare_entry("Velocity boundaries",
+                          "",
+                          ids,
+                          "Boundary ids with the prescribed velocity of "
+                          "subsection 'Prescribed velocity'.");
+        prm.declare_entry("Pressure boundaries",
+                          "",
+                          ids,
+                          "Boundary ids loaded by the pressure of "
+                          "subsection 'Pressure' (on the reference surface, "
+                          "positive pushes inwards).");
+        prm.enter_subsection("Prescribed velocity");
+        {
+          prm.declare_entry("Function expression",
+                            "0; 0; 0",
+                            dealii::Patterns::Anything(),
+                            "Velocity as dim expressions separated by ';' "
+                            "in the coordinates x, y(, z) and time t "
+                            "(muparser syntax). Units: m/s.");
+          prm.declare_entry("Function constants",
+                            "",
+                            dealii::Patterns::Anything(),
+                            "Constants for the expressions, 'name=value, "
+                            "...'.");
+          prm.declare_entry("Components",
+                            "x, y, z",
+                            dealii::Patterns::MultipleSelection("x|y|z"),
+                            "Components of the velocity that are "
+                            "prescribed; the others are free.");
+        }
+        prm.leave_subsection();
+        prm.enter_subsection("Pressure");
+        {
+          prm.declare_entry("Function expression",
+                            "0",
+                            dealii::Patterns::Anything(),
+                            "Pressure as an expression of time t. Units: "
+                            "Pa.");
+          prm.declare_entry("Function constants",
+                            "",
+                            dealii::Patterns::Anything(),
+                            "Constants for the expression, 'name=value, "
+                            "...'.");
+        }
+        prm.leave_subsection();
+      }
+      prm.leave_subsection();
+
+      prm.enter_subsection("Initial conditions");
+      {
+        prm.declare_entry("Velocity expression",
+                          "0; 0; 0",
+                          dealii::Patterns::Anything(),
+                          "Initial velocity as dim expressions separated by "
+                          "';' in x, y(, z). Units: m/s.");
+        prm.declare_entry("Function constants",
+                          "",
+                          dealii::Patterns::Anything(),
+                          "Constants for the expressions, 'name=value, "
+                          "...'.");
+      }
+      prm.leave_subsection();
+    }
+
+
+
+    namespace
+    {
+      std::vector<unsigned int>
+      get_ids(dealii::ParameterHandler &prm, const std::string &entry)
+      {
+        std::vector<unsigned int> ids;
+        for (const auto &s :
+             dealii::Utilities::split_string_list(prm.get(entry), ','))
+          ids.push_back(dealii::Utilities::string_to_int(s));
+        return ids;
+      }
+
+
+
+      /** Drop the trailing components of a "a; b; c" list beyond dim. */
+      std::string
+      first_components(const std::string &expression, const unsigned int dim)
+      {
+        auto parts = dealii::Utilities::split_string_list(expression, ';');
+        if (parts.size() == 3 && dim == 2)
+          parts.pop_back();
+        std::string result;
+        for (unsigned int i = 0; i < parts.size(); ++i)
+          result += (i ? ";" : "") + parts[i];
+        return result;
+      }
+
+
+
+      std::map<std::string, double>
+      parse_constants(const std::string &text, const std::string &entry)
+      {
+        std::map<std::string, double> constants;
+        for (const auto &c : dealii::Utilities::split_string_list(text, ','))
+          {
+            if (c.empty())
+              continue;
+            const auto eq = c.find('=');
+            if (eq == std::string::npos)
+              throw InputError(entry,
+                               "'" + c + "' is not of the form name=value");
+            double value = 0;
+            try
+              {
+                value = dealii::Utilities::string_to_double(
+                  dealii::Utilities::trim(c.substr(eq + 1)));
+              }
+            catch (...)
+              {
+                throw InputError(entry, "'" + c + "': value is not a number");
+              }
+            if (!std::isfinite(value))
+              throw InputError(entry, "'" + c + "': value is not finite");
+            constants[dealii::Utilities::trim(c.substr(0, eq))] = value;
+          }
+        return constants;
+      }
+
+
+
+      template <int dim>
+      std::unique_ptr<dealii::FunctionParser<dim>>
+      make_function(const std::string  &expression,
+                    const std::string  &constants,
+                    const unsigned int  n_components,
+                    const bool          time_dependent,
+                    const std::string  &entry,
+                    const std::string  &constants_entry)
+      {
+        const std::string variables =
+          dealii::FunctionParser<dim>::default_variable_names() +
+          (time_dependent ? ",t" : "");
+        auto function =
+          std::make_unique<dealii::FunctionParser<dim>>(n_components);
+        const auto parts = dealii::Utilities::split_string_list(expression,
+                                                                ';');
+        if (parts.size() != n_components)
+          throw InputError(entry,
+                           "expected " + std::to_string(n_components) +
+                             " expression(s) separated by ';', got " +
+                             std::to_string(parts.size()));
+        std::map<std::string, double> all_constants = {{"pi", M_PI},
+                                                       {"e", M_E}};
+        for (const auto &c : parse_constants(constants, constants_entry))
+          all_constants[c.first] = c.second;
+        // deal.II prints muparser's diagnostics to std::cerr before it
+        // throws; the message below says the same in one line.
+        std::ostringstream    muparser_noise;
+        std::streambuf *const cerr_buffer =
+          std::cerr.rdbuf(muparser_noise.rdbuf());
+        try
+          {
+            function->initialize(variables,
+                                 parts,
+                                 all_constants,
+                                 time_dependent);
+            // Evaluate once, so that syntax errors surface now.
+            for (unsigned int c = 0; c < n_components; ++c)
+              function->value(dealii::Point<dim>(), c);
+            std::cerr.rdbuf(cerr_buffer);
+          }
+        catch (const std::exception &e)
+          {
+            std::cerr.rdbuf(cerr_buffer);
+            std::string message = muparser_noise.str();
+            for (char &ch : message)
+              if (ch == '\n')
+                ch = ' ';
+            throw InputError(entry,
+                             "cannot parse the expression '" + expression +
+                               "'" +
+                               (message.empty() ? std::string() :
+                                                  " (" + message + ")"));
+          }
+        return function;
+      }
+    } // namespace
+
+
+
+    void
+    BoundaryConditionParameters::parse_parameters(
+      dealii::ParameterHandler &prm,
+      const unsigned int        dim)
+    {
+      prm.enter_subsection("Boundary conditions");
+      {
+        fixed    = get_ids(prm, "Fixed boundaries");
+        symmetry = get_ids(prm, "Symmetry boundaries");
+        velocity = get_ids(prm, "Velocity boundaries");
+        pressure = get_ids(prm, "Pressure boundaries");
+        prm.enter_subsection("Prescribed velocity");
+        velocity_expression =
+          first_components(prm.get("Function expression"), dim);
+        velocity_constants = prm.get("Function constants");
+        velocity_components.assign(dim, false);
+        for (const auto &c :
+             dealii::Utilities::split_string_list(prm.get("Components"), ','))
+          {
+            const unsigned int d = c[0] - 'x';
+            if (d >= dim)
+              throw InputError(
+                "Boundary conditions/Prescribed velocity/Components",
+                "component " + c + " does not exist in " +
+                  std::to_string(dim) + "D");
+            velocity_components[d] = true;
+          }
+        prm.leave_subsection();
+        prm.enter_subsection("Pressure");
+        pressure_expression = prm.get("Function expression");
+        pressure_constants  = prm.get("Function constants");
+        prm.leave_subsection();
+      }
+      prm.leave_subsection();
+      prm.enter_subsection("Initial conditions");
+      initial_velocity_expression =
+        first_components(prm.get("Velocity expression"), dim);
+      initial_velocity_constants = prm.get("Function constants");
+      prm.leave_subsection();
+
+      // An id may carry one kind of condition only.
+      std::map<unsigned int, std::string> kind;
+      const std::pair<const std::vector<unsigned int> *, const char *> lists[] =
+        {{&fixed, "Fixed boundaries"},
+         {&symmetry, "Symmetry boundaries"},
+         {&velocity, "Velocity boundaries"},
+         {&pressure, "Pressure boundaries"}};
+      for (const auto &l : lists)
+        for (const unsigned int id : *l.first)
+          {
+            if (kind.count(id) && kind[id] != l.second)
+              throw InputError(std::string("Boundary conditions/") + l.second,
+                               "boundary id " + std::to_string(id) +
+                                 " is also listed in '" + kind[id] +
+                                 "'; give each boundary one condition");
+            kind[id] = l.second;
+          }
+    }
+
+
+
+    template <int dim>
+    BoundaryConditions<dim>::BoundaryConditions(
+      const BoundaryConditionParameters &p,
+      const EFG::Subdomain<dim>         &subdomain,
+      const Idealization                 idealization)
+    {
+      const std::string bc = "Boundary conditions/";
+      if (!p.velocity.empty())
+        prescribed_velocity =
+          make_function<dim>(p.velocity_expression,
+                             p.velocity_constants,
+                             dim,
+                             true,
+                             bc + "Prescribed velocity/Function expression",
+                             bc + "Prescribed velocity/Function constants");
+      if (!p.pressure.empty())
+        pressure_function =
+          make_function<1>(p.pressure_expression,
+                           p.pressure_constants,
+                           1,
+                           true,
+                           bc + "Pressure/Function expression",
+                           bc + "Pressure/Function constants");
+      initial_velocity =
+        make_function<dim>(p.initial_velocity_expression,
+                           p.initial_velocity_constants,
+                           dim,
+                           false,
+                           "Initial conditions/Velocity expression",
+                           "Initial conditions/Function constants");
+
+      const auto &cloud = subdomain.particles();
+      auto        in    = [](const std::vector<unsigned int> &v,
+                     const unsigned int               id) {
+        return std::find(v.begin(), v.end(), id) != v.end();
+      };
+
+      // Group each cell's consecutive face points into faces: same boundary
+      // id and (nearly) parallel normals.
+      struct Face
+      {
+        unsigned int           id;
+        dealii::Point<dim>     centre;
+        dealii::Tensor<1, dim> normal;
+      };
+      std::vector<Face>              faces;
+      std::set<unsigned int>         present;
+      std::vector<dealii::Point<dim>> load_points;
+      std::vector<dealii::Tensor<1, dim>> load_weights;
+      for (unsigned int i = 0; i < cloud.n_particles(); ++i)
+        {
+          unsigned int q = cloud.face_start[i];
+          while (q < cloud.face_start[i + 1])
+            {
+              const unsigned int id = cloud.face_boundary_id[q];
+              unsigned int       e  = q + 1;
+              const auto         n0 = cloud.face_weighted_normal[q] /
+                              cloud.face_weighted_normal[q].norm();
+              while (e < cloud.face_start[i + 1] &&
+                     cloud.face_boundary_id[e] == id &&
+                     cloud.face_weighted_normal[e] * n0 >
+                       0.9 * cloud.face_weighted_normal[e].norm())
+                ++e;
+              if (id != EFG::interior_face)
+                {
+                  present.insert(id);
+                  Face   face{id, dealii::Point<dim>(), {}};
+                  double w = 0;
+                  for (unsigned int k = q; k < e; ++k)
+                    {
+                      const double wk = cloud.face_weighted_normal[k].norm();
+                      face.centre += wk * cloud.face_point[k];
+                      face.normal += cloud.face_weighted_normal[k];
+                      w += wk;
+                      if (in(p.pressure, id))
+                        {
+                          double scale = 1;
+                          if (idealization == Idealization::axisymmetric)
+                            scale = 2 * M_PI * cloud.face_point[k][0];
+                          load_points.push_back(cloud.face_point[k]);
+                          load_weights.push_back(
+                            scale * cloud.face_weighted_normal[k]);
+                        }
+                    }
+                  face.centre /= w;
+                  face.normal /= face.normal.norm();
+                  faces.push_back(face);
+                }
+              q = e;
+            }
+        }
+
+      const std::pair<const std::vector<unsigned int> *, const char *> lists[] =
+        {{&p.fixed, "Fixed boundaries"},
+         {&p.symmetry, "Symmetry boundaries"},
+         {&p.velocity, "Velocity boundaries"},
+         {&p.pressure, "Pressure boundaries"}};
+      for (const auto &l : lists)
+        for (const unsigned int id : *l.first)
+          if (present.count(id) == 0)
+            {
+              std::string ids;
+              for (const unsigned int b : present)
+                ids += (ids.empty() ? "" : ", ") + std::to_string(b);
+              throw InputError(bc + l.second,
+                               "boundary id " + std::to_string(id) +
+                                 " does not occur in the geometry; its "
+                                 "boundary ids are: " +
+                                 ids);
+            }
+
+      // Essential conditions at the face centres.
+      std::vector<dealii::Point<dim>>      points;
+      std::vector<unsigned int>            component;
+      std::vector<dealii::Function<dim> *> target;
+      for (const Face &face : faces)
+        {
+          if (in(p.fixed, face.id))
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                points.push_back(face.centre);
+                component.push_back(d);
+                target.push_back(nullptr);
+              }
+          else if (in(p.symmetry, face.id))
+            {
+              unsigned int axis = dim;
+              for (unsigned int d = 0; d < dim; ++d)
+                if (std::abs(face.normal[d]) > 0.999)
+                  axis = d;
+              if (axis == dim)
+                throw InputError(bc + "Symmetry boundaries",
+                                 "boundary id " + std::to_string(face.id) +
+                                   " is not a plane normal to a coordinate "
+                                   "axis; symmetry conditions need one");
+              points.push_back(face.centre);
+              component.push_back(axis);
+              target.push_back(nullptr);
+            }
+          else if (in(p.velocity, face.id))
+            for (unsigned int d = 0; d < dim; ++d)
+              if (p.velocity_components[d])
+                {
+                  points.push_back(face.centre);
+                  component.push_back(d);
+                  target.push_back(prescribed_velocity.get());
+                }
+        }
+      const EFG::CSRRows<double> rows = subdomain.shape_values_at(points);
+      for (unsigned int r = 0; r < points.size(); ++r)
+        velocity_constraints.add(
+          component[r],
+          std::vector<index_type>(rows.node.begin() + rows.start[r],
+                                  rows.node.begin() + rows.start[r + 1]),
+          std::vector<double>(rows.coefficient.begin() + rows.start[r],
+                              rows.coefficient.begin() + rows.start[r + 1]),
+          points[r],
+          target[r]);
+      try
+        {
+          velocity_constraints.initialize(subdomain.mass());
+        }
+      catch (const std::runtime_error &e)
+        {
+          throw InputError(bc + "Fixed boundaries", e.what());
+        }
+
+      // Unit pressure load: f_J = -sum_q N_J(x_q) n_q w_q.
+      if (has_pressure())
+        {
+          const EFG::CSRRows<double> load = subdomain.shape_values_at(
+            load_points);
+          std::map<index_type, dealii::Tensor<1, dim>> sum;
+          for (unsigned int r = 0; r < load_points.size(); ++r)
+            for (unsigned int k = load.start[r]; k < load.start[r + 1]; ++k)
+              sum[load.node[k]] -= load.coefficient[k] * load_weights[r];
+          unit_load.assign(sum.begin(), sum.end());
+        }
+    }
+
+
+
+    template <int dim>
+    void
+    BoundaryConditions<dim>::add_pressure_load(
+      const double                          t,
+      std::vector<dealii::Tensor<1, dim>> &force) const
+    {
+      if (!pressure_function)
+        return;
+      pressure_function->set_time(t);
+      const double p = pressure_function->value(dealii::Point<1>());
+      for (const auto &entry : unit_load)
+        force[entry.first] += p * entry.second;
+    }
+
+
+
+    template <int dim>
+    void
+    BoundaryConditions<dim>::apply_initial_velocity(
+      EFG::Subdomain<dim> &subdomain) const
+    {
+      const auto &X = subdomain.particles().position;
+      for (unsigned int i = 0; i < subdomain.n_particles(); ++i)
+        for (unsigned int d = 0; d < dim; ++d)
+          subdomain.velocity[i][d] = initial_velocity->value(X[i], d);
+    }
+
+
+
+#define INSTANTIATE(dim) template class BoundaryConditions<dim>;
+    SPALL_INSTANTIATE(INSTANTIATE)
+#undef INSTANTIATE
+  } // namespace Time
+} // namespace Spall

@@ -1,0 +1,773 @@
+#include <deal.II/base/timer.h>
+
+#include <spall/efg/particle_generator.h>
+#include <spall/efg/subdomain.h>
+#include <spall/material/interface.h>
+#include <spall/output/output_parameters.h>
+#include <spall/output/progress.h>
+#include <spall/output/statistics_file.h>
+#include <spall/output/summary_json.h>
+#include <spall/output/vtu_writer.h>
+#include <spall/scene/effects.h>
+#include <spall/time/boundary_conditions.h>
+#include <spall/time/run.h>
+#include <spall/time/time_parameters.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+
+namespace Spall
+{
+  namespace
+  {
+    /**
+     * Sum of fn(i) over [0, n) in fixed chunks combined in order, so that
+     * the result does not depend on the number of threads.
+     */
+    template <typename Function>
+    double
+    deterministic_sum(const unsigned int n, const Function &fn)
+    {
+      constexpr unsigned int chunk    = 8192;
+      const unsigned int     n_chunks = (n + chunk - 1) / chunk;
+      std::vector<double>    partial(n_chunks, 0.0);
+      tbb::parallel_for(tbb::blocked_range<unsigned int>(0, n_chunks, 1),
+                        [&](const tbb::blocked_range<unsigned int> &r) {
+                          for (unsigned int c = r.begin(); c < r.end(); ++c)
+                            {
+                              double       s   = 0;
+                              const auto   end = std::min(n, (c + 1) * chunk);
+                              for (unsigned int i = c * chunk; i < end; ++i)
+                                s += fn(i);
+                              partial[c] = s;
+                            }
+                        });
+      double sum = 0;
+      for (const double s : partial)
+        sum += s;
+      return sum;
+    }
+
+
+
+    /** Cauchy stress sigma = P F^T / det F. */
+    Material::Tensor2
+    cauchy_stress(const Material::Tensor2 &P, const Material::Tensor2 &F)
+    {
+      return P * dealii::transpose(F) / dealii::determinant(F);
+    }
+
+
+
+    std::string
+    format_time(const double t)
+    {
+      std::ostringstream s;
+      s << std::setprecision(4) << t;
+      return s.str();
+    }
+
+
+
+    /** Everything of one run of dimension dim. */
+    template <int dim>
+    class Run
+    {
+    public:
+      Run(const Scene &scene, std::ostream &out);
+
+      /** Build the model; throws InputError. */
+      void
+      setup();
+
+      /** The time loop, writing output. */
+      RunResult
+      run();
+
+    private:
+      using Vector = std::vector<dealii::Tensor<1, dim>>;
+
+      void
+      write_particles(const double t, const unsigned int step);
+      void
+      write_summary(const std::string &status, const std::string &message);
+      std::vector<double>
+      probe_row(const double t) const;
+
+      const Scene  &scene;
+      std::ostream &out;
+
+      Idealization                         idealization;
+      Effects                              effects;
+      Time::Parameters                     time_parameters;
+      Output::Parameters                   output_parameters;
+      EFG::GeometryParameters              geometry;
+      EFG::Parameters                      efg_parameters;
+      Time::BoundaryConditionParameters    bc_parameters;
+      std::unique_ptr<Material::Interface> material;
+      std::string                          material_name;
+      std::unique_ptr<EFG::Subdomain<dim>> subdomain;
+      std::unique_ptr<Time::BoundaryConditions<dim>> boundary_conditions;
+
+      dealii::TimerOutput timer;
+      std::chrono::steady_clock::time_point start_time;
+
+      double dt = 0, dt_stable = 0, lambda_max = 0;
+
+      // State of the loop, kept for the summary.
+      std::string      directory;
+      Output::PVDRecord pvd;
+      unsigned int     n_outputs = 0;
+      unsigned int     step      = 0;
+      double           t         = 0;
+      double kinetic = 0, internal_work = 0, stabilization = 0,
+             external_work = 0, damping_work = 0, initial_energy = 0;
+      double energy_error = 0, max_energy_error = 0;
+
+      EFG::CSRRows<double>      probe_shape;
+      std::vector<unsigned int> probe_particle;
+    };
+
+
+
+    template <int dim>
+    Run<dim>::Run(const Scene &scene, std::ostream &out)
+      : scene(scene)
+      , out(out)
+      , timer(out,
+              dealii::TimerOutput::never,
+              dealii::TimerOutput::wall_times)
+      , start_time(std::chrono::steady_clock::now())
+    {}
+
+
+
+    template <int dim>
+    void
+    Run<dim>::setup()
+    {
+      dealii::ParameterHandler &prm = scene.prm;
+      idealization =
+        (dim == 3 ? Idealization::three_dimensional :
+         prm.get("Two-dimensional model") == "axisymmetric" ?
+                    Idealization::axisymmetric :
+                    Idealization::plane_strain);
+      const std::string scene_directory =
+        scene.name() == "<default scene>" ?
+          std::string() :
+          std::filesystem::path(scene.name()).parent_path().string();
+
+      effects.parse_parameters(prm);
+      for (const char *name : {EffectName::contact,
+                               EffectName::friction,
+                               EffectName::cracking})
+        if (effects.is_on(name))
+          {
+            std::string entry = name;
+            entry[0]          = std::toupper(entry[0]);
+            throw InputError("Effects/" + entry,
+                             std::string("the effect '") + name +
+                               "' is not available yet in this version of "
+                               "Spall (no projectile or crack model); set it "
+                               "to false");
+          }
+      time_parameters.parse_parameters(prm);
+      output_parameters.parse_parameters(prm, dim);
+      geometry.parse_parameters(prm, dim, scene_directory);
+      efg_parameters.parse_parameters(prm);
+      bc_parameters.parse_parameters(prm, dim);
+      prm.enter_subsection("Material");
+      material_name = prm.get("Model name");
+      prm.leave_subsection();
+      try
+        {
+          material = Material::create_material_model(prm, effects);
+        }
+      catch (const InputError &)
+        {
+          throw;
+        }
+      catch (const std::exception &e)
+        {
+          throw InputError("Material/Model name", e.what());
+        }
+
+      out << "Spall: " << scene.name() << "\n"
+          << "  model: " << dim << "D"
+          << (dim == 2 ? " " + to_string(idealization) : std::string())
+          << ", discretization " << scene.discretization() << ", material "
+          << material_name << "\n"
+          << "  " << effects.banner() << "\n";
+
+      {
+        dealii::TimerOutput::Scope scope(timer, "particles and shape functions");
+        subdomain = std::make_unique<EFG::Subdomain<dim>>(
+          efg_parameters,
+          idealization,
+          *material,
+          EFG::make_particle_cloud<dim>(geometry,
+                                        idealization,
+                                        efg_parameters.face_quadrature_points));
+        subdomain->setup();
+      }
+      {
+        dealii::TimerOutput::Scope scope(timer, "boundary conditions");
+        boundary_conditions =
+          std::make_unique<Time::BoundaryConditions<dim>>(bc_parameters,
+                                                          *subdomain,
+                                                          idealization);
+        boundary_conditions->apply_initial_velocity(*subdomain);
+      }
+      out << "  particles: " << subdomain->particles().description << "; "
+          << subdomain->n_particles() << " particles, "
+          << std::setprecision(3) << subdomain->mean_neighbors()
+          << " neighbours per particle, volume " << subdomain->total_volume()
+          << " m^3, " << boundary_conditions->constraints().n_constraints()
+          << " velocity constraints\n";
+
+      {
+        dealii::TimerOutput::Scope scope(timer, "stable time step");
+        lambda_max = subdomain->max_eigenvalue_estimate(
+          time_parameters.eigenvalue_iterations);
+      }
+      if (!(lambda_max > 0) || !std::isfinite(lambda_max))
+        throw InputError("", "could not estimate the stable time step "
+                             "(largest eigenvalue " +
+                               std::to_string(lambda_max) + ")");
+      const double omega = std::sqrt(lambda_max);
+      const double xi    = time_parameters.mass_damping / (2 * omega);
+      dt_stable          = 2 / omega * (std::sqrt(1 + xi * xi) - xi);
+      if (time_parameters.fixed_time_step > 0)
+        {
+          if (time_parameters.fixed_time_step > dt_stable)
+            {
+              std::ostringstream message;
+              message << "the time step " << time_parameters.fixed_time_step
+                      << " s is above the stable time step " << dt_stable
+                      << " s of this model (2/sqrt(lambda_max), lambda_max = "
+                      << lambda_max
+                      << " 1/s^2 by power iteration); use at most "
+                      << time_parameters.safety_factor * dt_stable
+                      << " s, or leave it empty for the automatic step";
+              throw InputError("Time/Time step", message.str());
+            }
+          dt = time_parameters.fixed_time_step;
+        }
+      else
+        dt = time_parameters.safety_factor * dt_stable;
+      out << "  time step " << dt << " s (stable " << dt_stable << " s), "
+          << "about " << std::ceil(time_parameters.end_time / dt)
+          << " steps to " << time_parameters.end_time << " s\n";
+    }
+
+
+
+    template <int dim>
+    void
+    Run<dim>::write_particles(const double time, const unsigned int number)
+    {
+      if (!output_parameters.write_particles)
+        return;
+      dealii::TimerOutput::Scope scope(timer, "output");
+      const unsigned int         n = subdomain->n_particles();
+      const Vector               u = subdomain->physical_displacement();
+      const Vector               v = subdomain->physical_velocity();
+      std::vector<double>        disp(3 * n, 0.0), vel(3 * n, 0.0),
+        stress(9 * n), pressure(n);
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              disp[3 * i + d] = u[i][d];
+              vel[3 * i + d]  = v[i][d];
+            }
+          const Material::Tensor2 s =
+            cauchy_stress(subdomain->first_piola_stress()[i],
+                          subdomain->deformation_gradient()[i]);
+          for (unsigned int a = 0; a < 3; ++a)
+            for (unsigned int b = 0; b < 3; ++b)
+              stress[9 * i + 3 * a + b] = s[a][b];
+          pressure[i] = -dealii::trace(s) / 3;
+        }
+      std::vector<Output::PointField> fields = {
+        {"displacement", 3, disp.data()},
+        {"velocity", 3, vel.data()},
+        {"stress", 9, stress.data()},
+        {"pressure", 1, pressure.data()},
+        {"volume", 1, subdomain->volume().data()}};
+      const auto         names   = material->state_variable_names();
+      const unsigned int n_state = names.size();
+      std::vector<std::vector<double>> state(n_state, std::vector<double>(n));
+      for (unsigned int s = 0; s < n_state; ++s)
+        {
+          for (unsigned int i = 0; i < n; ++i)
+            state[s][i] = subdomain->material_state()[i * n_state + s];
+          fields.push_back({names[s], 1, state[s].data()});
+        }
+      std::ostringstream name;
+      name << "particles-" << std::setw(5) << std::setfill('0') << number
+           << ".vtu";
+      Output::write_point_cloud_vtu(directory + "/" + name.str(),
+                                    subdomain->current_positions(),
+                                    fields);
+      pvd.add(time, name.str());
+      pvd.write(directory + "/particles.pvd");
+      ++n_outputs;
+    }
+
+
+
+    template <int dim>
+    std::vector<double>
+    Run<dim>::probe_row(const double time) const
+    {
+      std::vector<double> row = {time};
+      const auto         &u   = subdomain->displacement;
+      const auto         &v   = subdomain->velocity;
+      for (unsigned int p = 0; p < probe_particle.size(); ++p)
+        {
+          dealii::Tensor<1, dim> up, vp;
+          for (unsigned int k = probe_shape.start[p];
+               k < probe_shape.start[p + 1];
+               ++k)
+            {
+              up += probe_shape.coefficient[k] * u[probe_shape.node[k]];
+              vp += probe_shape.coefficient[k] * v[probe_shape.node[k]];
+            }
+          for (unsigned int d = 0; d < dim; ++d)
+            row.push_back(up[d]);
+          for (unsigned int d = 0; d < dim; ++d)
+            row.push_back(vp[d]);
+          const unsigned int      i = probe_particle[p];
+          const Material::Tensor2 s =
+            cauchy_stress(subdomain->first_piola_stress()[i],
+                          subdomain->deformation_gradient()[i]);
+          row.push_back(s[0][0]);
+          row.push_back(s[1][1]);
+          row.push_back(s[2][2]);
+          row.push_back(s[0][1]);
+          row.push_back(s[1][2]);
+          row.push_back(s[0][2]);
+        }
+      return row;
+    }
+
+
+
+    template <int dim>
+    void
+    Run<dim>::write_summary(const std::string &status,
+                            const std::string &message)
+    {
+      Output::JsonObject summary;
+      summary.set("status", status);
+      if (!message.empty())
+        summary.set("message", message);
+      summary.set("scene", scene.name());
+      summary.set("dimension", dim);
+      if (dim == 2)
+        summary.set("two_dimensional_model", to_string(idealization));
+      summary.set("discretization", scene.discretization());
+      summary.set("material_model", material_name);
+      summary.set("active_effects", effects.active());
+      summary.set("n_particles", subdomain->n_particles());
+      summary.set("n_fe_cells", 0u);
+      summary.set("n_constraints",
+                  boundary_conditions->constraints().n_constraints());
+      summary.set("neighbors_per_particle", subdomain->mean_neighbors());
+      summary.set("bytes_per_particle", subdomain->bytes_per_particle());
+      summary.set("volume", subdomain->total_volume());
+      summary.set("n_steps", step);
+      summary.set("simulated_time", t);
+      summary.set("time_step", dt);
+      summary.set("stable_time_step", dt_stable);
+      summary.set("kinetic_energy", kinetic);
+      summary.set("internal_energy", internal_work - stabilization);
+      summary.set("stabilization_energy", stabilization);
+      summary.set("external_work", external_work);
+      summary.set("damping_work", damping_work);
+      summary.set("energy_balance_error", energy_error);
+      summary.set("max_energy_balance_error", max_energy_error);
+      summary.set("n_threads",
+                  static_cast<unsigned int>(
+                    tbb::this_task_arena::max_concurrency()));
+      const double wall = std::chrono::duration<double>(
+                            std::chrono::steady_clock::now() - start_time)
+                            .count();
+      summary.set("wall_time", wall);
+      Output::JsonObject timers;
+      for (const auto &entry :
+           timer.get_summary_data(dealii::TimerOutput::total_wall_time))
+        timers.set(entry.first, entry.second);
+      summary.set("timers", timers);
+      summary.write(directory + "/summary.json");
+    }
+
+
+
+    template <int dim>
+    RunResult
+    Run<dim>::run()
+    {
+      const unsigned int n = subdomain->n_particles();
+      directory            = output_parameters.directory;
+      std::filesystem::create_directories(directory);
+      {
+        const std::string copy =
+          scene.name() == "<default scene>" ?
+            "default-scene.prm" :
+            std::filesystem::path(scene.name()).filename().string();
+        std::ofstream(directory + "/" + copy) << scene.text();
+        if (!scene.overrides().empty())
+          {
+            std::ofstream o(directory + "/overrides.txt");
+            for (const auto &s : scene.overrides())
+              o << "--set \"" << s << "\"\n";
+          }
+      }
+
+      std::vector<Output::StatisticsFile::Column> columns = {
+        {"time", "s", false},
+        {"step", "-", true},
+        {"dt", "s", false},
+        {"kinetic_energy", "J", false},
+        {"internal_energy", "J", false},
+        {"stabilization_energy", "J", false},
+        {"external_work", "J", false},
+        {"damping_work", "J", false},
+        {"energy_balance_error", "-", false},
+        {"max_velocity", "m/s", false}};
+      for (unsigned int d = 0; d < dim; ++d)
+        columns.push_back({std::string("momentum_") + char('x' + d),
+                           "kg m/s",
+                           false});
+      Output::StatisticsFile statistics(directory + "/statistics.csv",
+                                        columns);
+
+      std::unique_ptr<Output::StatisticsFile> probes;
+      if (!output_parameters.probe_points.empty())
+        {
+          std::vector<dealii::Point<dim>> points;
+          std::vector<Output::StatisticsFile::Column> probe_columns = {
+            {"time", "s", false}};
+          const auto &X = subdomain->particles().position;
+          for (unsigned int p = 0; p < output_parameters.probe_points.size();
+               ++p)
+            {
+              dealii::Point<dim> x;
+              for (unsigned int d = 0; d < dim; ++d)
+                x[d] = output_parameters.probe_points[p][d];
+              points.push_back(x);
+              unsigned int nearest = 0;
+              for (unsigned int i = 1; i < n; ++i)
+                if (X[i].distance_square(x) < X[nearest].distance_square(x))
+                  nearest = i;
+              probe_particle.push_back(nearest);
+              const std::string prefix = "p" + std::to_string(p) + "_";
+              for (const char *q : {"u", "v"})
+                for (unsigned int d = 0; d < dim; ++d)
+                  probe_columns.push_back(
+                    {prefix + q + char('x' + d), q[0] == 'u' ? "m" : "m/s",
+                     false});
+              for (const char *s : {"sxx", "syy", "szz", "sxy", "syz", "sxz"})
+                probe_columns.push_back({prefix + s, "Pa", false});
+            }
+          probe_shape = subdomain->shape_values_at(points);
+          probes      = std::make_unique<Output::StatisticsFile>(
+            directory + "/probes.csv", probe_columns);
+        }
+
+      const auto &m = subdomain->mass();
+      auto       &u = subdomain->displacement;
+      auto       &v = subdomain->velocity;
+      Vector      f_int(n), f_ext, a(n);
+      const bool  has_external =
+        boundary_conditions->has_pressure() || effects.gravity;
+      dealii::Tensor<1, dim> gravity;
+      if (effects.gravity)
+        for (unsigned int d = 0; d < dim; ++d)
+          gravity[d] = effects.gravity_acceleration[d];
+
+      auto external_force = [&](const double time) {
+        if (!has_external)
+          return;
+        f_ext.assign(n, dealii::Tensor<1, dim>());
+        boundary_conditions->add_pressure_load(time, f_ext);
+        if (effects.gravity)
+          for (unsigned int i = 0; i < n; ++i)
+            f_ext[i] += m[i] * gravity;
+      };
+
+      {
+        dealii::TimerOutput::Scope scope(timer, "internal forces");
+        stabilization = subdomain->compute_forces(dt, f_int);
+      }
+      external_force(0);
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          a[i] = f_int[i];
+          if (has_external)
+            a[i] += f_ext[i];
+          a[i] /= m[i];
+        }
+      kinetic = deterministic_sum(
+        n, [&](const unsigned int i) { return 0.5 * m[i] * v[i].norm_square(); });
+      initial_energy = kinetic;
+
+      // Statistics of time t; v holds the integer-step velocity only in the
+      // momentum column's sense of v^{n+1/2} (the difference is O(dt)).
+      auto statistics_row = [&]() {
+        double vmax = 0;
+        for (unsigned int i = 0; i < n; ++i)
+          vmax = std::max(vmax, v[i].norm());
+        std::vector<double> row = {t,
+                                   double(step),
+                                   dt,
+                                   kinetic,
+                                   internal_work - stabilization,
+                                   stabilization,
+                                   external_work,
+                                   damping_work,
+                                   energy_error,
+                                   vmax};
+        for (unsigned int d = 0; d < dim; ++d)
+          row.push_back(deterministic_sum(
+            n, [&](const unsigned int i) { return m[i] * v[i][d]; }));
+        statistics.add_row(row);
+        if (probes)
+          probes->add_row(probe_row(t));
+      };
+
+      double next_output = 0;
+      std::unique_ptr<Output::Progress> progress;
+      if (!output_parameters.test_mode)
+        progress = std::make_unique<Output::Progress>(time_parameters.end_time,
+                                                      out);
+
+      const double c       = time_parameters.mass_damping;
+      const double bound   = time_parameters.energy_error_bound;
+      const double t_end   = time_parameters.end_time;
+      double       h_prev  = 0;
+      std::string  status  = "completed", message;
+      Vector       dv(n);
+      std::vector<index_type> constrained;
+      double                  pending_reaction_work = 0;
+
+      // One pass of the loop per time level t^n: the velocity to t^{n+1/2}
+      // and the constraint correction, which is a reaction force r^n =
+      // M dv / h_avg at t^n; then the energies of t^n are complete
+      // (kinetic energy with v^n, reaction work r^n . (du^{n-1/2} +
+      // du^{n+1/2}) / 2, so the balance holds to O(dt^2) like for any other
+      // force); then the displacement to t^{n+1} and the forces there.
+      bool final_level = false;
+      while (true)
+        {
+          final_level = !(t < t_end * (1 - 1e-12)) ||
+                        step >= time_parameters.max_steps;
+          const double h     = final_level ? 0.0 : std::min(dt, t_end - t);
+          const double h_avg = 0.5 * (h_prev + h);
+
+          // v^{n-1/2} -> v^{n+1/2} (for the final level, v^{n-1/2} -> v^n).
+          const double step_to = final_level ? 0.5 * h_prev : h_avg;
+          {
+            dealii::TimerOutput::Scope scope(timer, "time integration");
+            const double               d1 = 1 - 0.5 * c * step_to;
+            const double               d2 = 1 / (1 + 0.5 * c * step_to);
+            damping_work += deterministic_sum(n, [&](const unsigned int i) {
+              const dealii::Tensor<1, dim> v_old = v[i];
+              v[i] = (d1 * v[i] + step_to * a[i]) * d2;
+              if (c == 0)
+                return 0.0;
+              return c * step_to * m[i] *
+                     (0.25 * (v_old + v[i]).norm_square());
+            });
+          }
+          {
+            dealii::TimerOutput::Scope scope(timer, "velocity constraints");
+            boundary_conditions->constraints().apply(
+              v, t + 0.5 * h, dv, constrained);
+          }
+
+          // Energies of t^n. The dense pass uses v^n = v^{n+1/2} - (h_avg -
+          // h_prev/2) a^n; constrained nodes are corrected sparsely below.
+          {
+            dealii::TimerOutput::Scope scope(timer, "time integration");
+            const double back = final_level ? 0.0 : h_avg - 0.5 * h_prev;
+            kinetic = deterministic_sum(n, [&](const unsigned int i) {
+              return 0.5 * m[i] * (v[i] - back * a[i]).norm_square();
+            });
+            const double share = (step_to > 0 ? back / step_to : 0.0);
+            // The reaction of t^{n-1} over du^{n-1/2} belongs to t^n.
+            external_work += pending_reaction_work;
+            pending_reaction_work = 0;
+            for (const index_type i : constrained)
+              {
+                const dealii::Tensor<1, dim> v_approx = v[i] - back * a[i];
+                const dealii::Tensor<1, dim> v_exact  = v_approx - share * dv[i];
+                kinetic += 0.5 * m[i] *
+                           (v_exact.norm_square() - v_approx.norm_square());
+                // Reaction work over (du^{n-1/2} + du^{n+1/2}) / 2.
+                if (step_to > 0)
+                  {
+                    const dealii::Tensor<1, dim> r =
+                      m[i] * dv[i] / step_to;
+                    const dealii::Tensor<1, dim> v_before =
+                      v[i] - step_to * a[i] - dv[i];
+                    external_work += 0.5 * h_prev * (r * v_before);
+                    pending_reaction_work += 0.5 * h * (r * v[i]);
+                  }
+                dv[i] = dealii::Tensor<1, dim>();
+              }
+          }
+
+          const double total = kinetic + internal_work + damping_work -
+                               external_work - initial_energy;
+          const double scale = std::max({kinetic,
+                                         std::abs(internal_work),
+                                         std::abs(external_work),
+                                         initial_energy});
+          energy_error     = scale > 0 ? std::abs(total) / scale : 0.0;
+          max_energy_error = std::max(max_energy_error, energy_error);
+          if (!std::isfinite(kinetic) || !std::isfinite(internal_work))
+            {
+              for (unsigned int i = 0; i < n && message.empty(); ++i)
+                for (unsigned int d = 0; d < dim; ++d)
+                  if (!std::isfinite(v[i][d]) || !std::isfinite(u[i][d]) ||
+                      !std::isfinite(f_int[i][d]))
+                    {
+                      std::ostringstream s;
+                      const auto        &X = subdomain->particles().position[i];
+                      s << "non-finite "
+                        << (!std::isfinite(f_int[i][d]) ? "internal force" :
+                            !std::isfinite(u[i][d])     ? "displacement" :
+                                                          "velocity")
+                        << " component " << d << " at particle " << i
+                        << " (reference position";
+                      for (unsigned int e = 0; e < dim; ++e)
+                        s << ' ' << X[e];
+                      s << ") at time " << t << " s, step " << step;
+                      message = s.str();
+                      break;
+                    }
+              if (message.empty())
+                message = "non-finite energy at time " + format_time(t) + " s";
+              status = "failed";
+            }
+          else if (bound > 0 && energy_error > bound && step > 10)
+            {
+              std::ostringstream s;
+              s << "energy balance error " << energy_error
+                << " exceeds Time/Energy error bound = " << bound
+                << " at time " << t << " s (step " << step << "): kinetic "
+                << kinetic << " J, internal " << internal_work
+                << " J, external " << external_work
+                << " J. The time step may be too large or the model "
+                   "unstable.";
+              message = s.str();
+              status  = "failed";
+            }
+          if (final_level && status == "completed" &&
+              step >= time_parameters.max_steps && t < t_end * (1 - 1e-12))
+            {
+              status  = "step limit";
+              message = "stopped after Time/Maximum number of steps = " +
+                        std::to_string(time_parameters.max_steps) + " steps";
+            }
+
+          const bool stop = final_level || status == "failed";
+          if (step % output_parameters.statistics_every == 0 || stop)
+            statistics_row();
+          if (t >= next_output * (1 - 1e-12) || stop)
+            {
+              write_particles(t, n_outputs);
+              if (output_parameters.output_interval > 0)
+                while (next_output <= t * (1 + 1e-12))
+                  next_output += output_parameters.output_interval;
+              else
+                next_output = 2 * t_end;
+            }
+          if (stop)
+            break;
+
+          // u^n -> u^{n+1}, forces at t^{n+1}, trapezoidal works.
+          double work_int = 0, work_ext = 0;
+          {
+            dealii::TimerOutput::Scope scope(timer, "time integration");
+            work_int = deterministic_sum(n, [&](const unsigned int i) {
+              const dealii::Tensor<1, dim> du = h * v[i];
+              u[i] += du;
+              return du * f_int[i];
+            });
+            if (has_external)
+              work_ext = deterministic_sum(n, [&](const unsigned int i) {
+                return h * v[i] * f_ext[i];
+              });
+          }
+          t += h;
+          ++step;
+          h_prev = h;
+          {
+            dealii::TimerOutput::Scope scope(timer, "internal forces");
+            stabilization = subdomain->compute_forces(h, f_int);
+          }
+          external_force(t);
+          {
+            dealii::TimerOutput::Scope scope(timer, "time integration");
+            work_int += deterministic_sum(n, [&](const unsigned int i) {
+              a[i] = f_int[i];
+              if (has_external)
+                a[i] += f_ext[i];
+              a[i] /= m[i];
+              return h * v[i] * f_int[i];
+            });
+            if (has_external)
+              work_ext += deterministic_sum(n, [&](const unsigned int i) {
+                return h * v[i] * f_ext[i];
+              });
+            internal_work -= 0.5 * work_int;
+            external_work += 0.5 * work_ext;
+          }
+          if (progress)
+            progress->update(t, step, h);
+        }
+      if (progress)
+        progress->finish();
+
+      write_summary(status, message);
+      if (!output_parameters.test_mode)
+        {
+          timer.print_summary();
+        }
+      out << "  " << status << ": " << step << " steps to t = " << t
+          << " s, energy balance error " << energy_error << "\n"
+          << "  output in " << std::filesystem::absolute(directory).string()
+          << "\n";
+      return {status, message, directory};
+    }
+  } // namespace
+
+
+
+  RunResult
+  run_scene(const Scene &scene, const bool validate_only, std::ostream &out)
+  {
+    auto go = [&](auto run) -> RunResult {
+      run->setup();
+      if (validate_only)
+        return {"validated", "", ""};
+      return run->run();
+    };
+    if (scene.dimension() == 2)
+      return go(std::make_unique<Run<2>>(scene, out));
+    return go(std::make_unique<Run<3>>(scene, out));
+  }
+} // namespace Spall

@@ -1,0 +1,102 @@
+#include <spall/base/input_error.h>
+#include <spall/time/time_parameters.h>
+
+#include <cmath>
+
+namespace Spall
+{
+  namespace Time
+  {
+    void
+    Parameters::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Time");
+      {
+        prm.declare_entry("End time",
+                          "1e-4",
+                          dealii::Patterns::Double(0),
+                          "Simulated time at which the run stops. Units: s.");
+        prm.declare_entry(
+          "Time step",
+          "",
+          dealii::Patterns::Anything(),
+          "Fixed time step; empty or 0 for the automatic stable step "
+          "(safety factor times 2/sqrt(lambda_max) of M^-1 K, estimated by "
+          "power iteration). A fixed step above the stable one is refused. "
+          "Units: s.");
+        prm.declare_entry("Safety factor",
+                          "0.9",
+                          dealii::Patterns::Double(0.01, 1.0),
+                          "Fraction of the estimated stable time step used "
+                          "by the automatic step. The power iteration "
+                          "approaches the largest eigenvalue from below, so "
+                          "keep a margin. Dimensionless.");
+        prm.declare_entry("Maximum number of steps",
+                          "100000000",
+                          dealii::Patterns::Integer(1),
+                          "The run stops (status 'step limit') after this "
+                          "many steps.");
+        prm.declare_entry("Energy error bound",
+                          "0.05",
+                          dealii::Patterns::Double(0),
+                          "The run stops with an error when the energy "
+                          "balance error |E_kin + W_int + W_damp - W_ext - "
+                          "E_0| / max(E_kin, W_int, W_ext) exceeds this "
+                          "fraction. 0 disables the guard. Dimensionless.");
+        prm.declare_entry("Mass damping",
+                          "0",
+                          dealii::Patterns::Double(0),
+                          "Mass-proportional damping coefficient c (force "
+                          "-c m v), for dynamic relaxation towards a static "
+                          "state. Its dissipated work enters the energy "
+                          "balance. Units: 1/s.");
+        prm.declare_entry("Eigenvalue iterations",
+                          "40",
+                          dealii::Patterns::Integer(1, 10000),
+                          "Power iterations of the largest-eigenvalue "
+                          "estimate for the stable time step.");
+      }
+      prm.leave_subsection();
+    }
+
+
+
+    void
+    Parameters::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Time");
+      {
+        end_time = prm.get_double("End time");
+        if (!(end_time > 0))
+          throw InputError("Time/End time", "the end time must be positive");
+        const std::string dt = prm.get("Time step");
+        fixed_time_step      = 0;
+        if (!dt.empty())
+          {
+            std::size_t used = 0;
+            try
+              {
+                fixed_time_step = std::stod(dt, &used);
+              }
+            catch (...)
+              {
+                used = 0;
+              }
+            if (used == 0 || used != dt.size() ||
+                !std::isfinite(fixed_time_step) || fixed_time_step < 0)
+              throw InputError("Time/Time step",
+                               "'" + dt +
+                                 "' is not a time step: give a non-negative "
+                                 "number of seconds, or leave it empty for "
+                                 "the automatic step");
+          }
+        safety_factor         = prm.get_double("Safety factor");
+        max_steps             = prm.get_integer("Maximum number of steps");
+        energy_error_bound    = prm.get_double("Energy error bound");
+        mass_damping          = prm.get_double("Mass damping");
+        eigenvalue_iterations = prm.get_integer("Eigenvalue iterations");
+      }
+      prm.leave_subsection();
+    }
+  } // namespace Time
+} // namespace Spall

@@ -1,0 +1,38 @@
+# Unit and scene tests, all run by ctest.
+#
+# Every tests/<subsystem>/<name>.cc is one GoogleTest executable
+# (test_<subsystem>_<name>) with the common main in tests/main.cc, which traps
+# invalid floating-point operations so that a NaN fails loudly. Tests that
+# take minutes carry the ctest label "long"; .ci/run excludes that label.
+find_package(GTest REQUIRED)
+
+add_library(spall_test_main STATIC main.cc)
+target_link_libraries(spall_test_main spall GTest::gtest)
+deal_ii_setup_target(spall_test_main)
+
+# Tests listed here run longer than a minute and are left out of CI.
+set(SPALL_LONG_TESTS "")
+
+file(GLOB_RECURSE SPALL_TEST_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cc)
+foreach(source ${SPALL_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  get_filename_component(dir ${source} DIRECTORY)
+  get_filename_component(subsystem ${dir} NAME)
+  set(target test_${subsystem}_${name})
+  add_executable(${target} ${source})
+  target_link_libraries(${target} spall_test_main)
+  deal_ii_setup_target(${target})
+  add_test(NAME ${subsystem}/${name} COMMAND ${target})
+  set_tests_properties(${subsystem}/${name} PROPERTIES
+    ENVIRONMENT "SPALL_BINARY=$<TARGET_FILE:spall-bin>;SPALL_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+    TIMEOUT 900)
+  if(${subsystem}/${name} IN_LIST SPALL_LONG_TESTS)
+    set_tests_properties(${subsystem}/${name} PROPERTIES LABELS long)
+  endif()
+endforeach()
+
+# Scene tests driven through the command line (bad input and the like).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/CMakeLists.txt)
+  add_subdirectory(scenes)
+endif()
