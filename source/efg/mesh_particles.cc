@@ -157,8 +157,8 @@ namespace Spall
       }
 
       /**
-       * Exclusive, silent use of gmsh for one call: initialises gmsh unless
-       * it is (a no-op then), snapshots the options that this file or a
+       * Exclusive, silent use of gmsh for one call: initialises gmsh (a
+       * no-op if it is already), snapshots the options that this file or a
        * .geo may change and restores them at the end, and clears the model.
        *
        * Files are read with gmsh::merge() into the cleared model, not
@@ -210,12 +210,12 @@ namespace Spall
         GmshSession &operator=(const GmshSession &) = delete;
 
         /**
-         * After a gmsh error. A syntax error in the middle of a .geo file
-         * can leave gmsh 4.8's parser broken, so that every later parse
-         * fails; only finalising and re-initialising gmsh repairs that. A
-         * restart has a cost of its own (gmsh 4.8.4 then aborts when it
-         * meshes pyramids again), so it is done only if a trivial .geo no
-         * longer parses.
+         * After a gmsh error. A syntax error in a .geo file unwinds gmsh
+         * 4.8's parser past the point where it flushes its lexer, so the
+         * rest of the lexer's buffer (up to 16 kB of the bad file) is read
+         * before the next file, one token per failing parse; restarting
+         * gmsh does not help. A trivial .geo is parsed until it parses,
+         * which drains the buffer.
          */
         void
         recover()
@@ -224,31 +224,26 @@ namespace Spall
             (std::filesystem::temp_directory_path() /
              ("spall_gmsh_probe_" + std::to_string(::getpid()) + ".geo"))
               .string();
-          bool parses = false;
           try
             {
               {
                 std::ofstream out(probe);
                 out << "spall_probe = 1;\n";
               }
+              for (unsigned int attempt = 0; attempt < 20000; ++attempt)
+                try
+                  {
+                    gmsh::clear();
+                    gmsh::merge(probe);
+                    break;
+                  }
+                catch (const std::string &)
+                  {}
               gmsh::clear();
-              gmsh::merge(probe);
-              parses = true;
             }
           catch (...)
             {}
           std::remove(probe.c_str());
-          try
-            {
-              if (!parses)
-                {
-                  gmsh::finalize();
-                  start();
-                }
-              gmsh::clear();
-            }
-          catch (...)
-            {}
         }
 
       private:
@@ -784,8 +779,8 @@ namespace Spall
 
         if (dim == 2)
           {
-            double   z_min = std::numeric_limits<double>::max(), z_max = -z_min;
-            Point<3> low(z_min, z_min, 0), high(z_max, z_max, 0);
+            const double big = std::numeric_limits<double>::max();
+            Point<3>     low(big, big, big), high(-big, -big, -big);
             for (const unsigned int i : cells.cell_nodes)
               for (unsigned int d = 0; d < 3; ++d)
                 {
@@ -949,6 +944,15 @@ namespace Spall
         return 0.5 * cross_product_3d(*v[2] - *v[0], *v[3] - *v[1]);
       }
 
+      void
+      check_face_quadrature_points(const unsigned int n_points)
+      {
+        if (n_points != 1 && n_points != 2)
+          throw std::runtime_error(
+            "MeshParticleOptions::face_quadrature_points must be 1 or 2, not " +
+            std::to_string(n_points));
+      }
+
       /** Number of points the rule of append_face_rule() puts on a face. */
       unsigned int
       n_face_rule_points(const unsigned int n_vertices,
@@ -965,10 +969,7 @@ namespace Spall
                   const unsigned int n_points,
                   const std::string &source)
       {
-        if (n_points != 1 && n_points != 2)
-          throw std::runtime_error(
-            "MeshParticleOptions::face_quadrature_points must be 1 or 2, not " +
-            std::to_string(n_points));
+        check_face_quadrature_points(n_points);
         constexpr unsigned int none  = std::numeric_limits<unsigned>::max();
         const std::string      where = "'" + source + "'";
 
@@ -1218,6 +1219,7 @@ namespace Spall
     particles_from_mesh(const std::string         &filename,
                         const MeshParticleOptions &options)
     {
+      check_face_quadrature_points(options.face_quadrature_points);
       {
         std::ifstream file(filename);
         if (!file)
@@ -1273,6 +1275,7 @@ namespace Spall
                           const double            spacing,
                           const unsigned int      face_quadrature_points)
     {
+      check_face_quadrature_points(face_quadrature_points);
       if (axis > 2)
         throw std::runtime_error("particles_in_cylinder: axis must be 0, 1 "
                                  "or 2, not " +

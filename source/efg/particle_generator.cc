@@ -157,12 +157,15 @@ namespace Spall
       if (region == Region::box)
         for (unsigned int d = 0; d < dim; ++d)
           if (!(upper_corner[d] > lower_corner[d]))
-            throw InputError("Geometry/Box/Upper corner",
-                             "the box is empty: upper corner coordinate " +
-                               std::to_string(d) + " (" +
-                               std::to_string(upper_corner[d]) +
-                               ") must exceed the lower corner's (" +
-                               std::to_string(lower_corner[d]) + ")");
+            {
+              std::ostringstream message;
+              message << "the box is empty along "
+                      << "xyz"[d] << ": the upper corner's "
+                      << "xyz"[d] << " (" << upper_corner[d]
+                      << ") must exceed the lower corner's (" << lower_corner[d]
+                      << ")";
+              throw InputError("Geometry/Box/Upper corner", message.str());
+            }
       if (region == Region::cylinder)
         {
           if (dim != 3)

@@ -28,12 +28,14 @@ namespace Spall
                           "approximation: the seed paper's exponential "
                           "kernel or the C2 cubic spline.");
         prm.declare_entry("Exponential kernel shape",
-                          "0.3",
+                          "0.4",
                           dealii::Patterns::Double(0.05, 1.0),
                           "Shape parameter alpha of the exponential kernel "
                           "w(q) = (exp(-(q/alpha)^2) - exp(-1/alpha^2)) / "
                           "(1 - exp(-1/alpha^2)), q = distance / support "
-                          "radius. Dimensionless.");
+                          "radius. Smaller values concentrate the weight and "
+                          "worsen the conditioning at corners (at 0.3 the 3D "
+                          "patch test loses three digits). Dimensionless.");
         prm.declare_entry(
           "Dilation",
           "1.6",
@@ -53,10 +55,13 @@ namespace Spall
           "relative displacement that the smoothed gradient does not "
           "explain (zero for linear fields).");
         prm.declare_entry("Stabilization coefficient",
-                          "0.05",
+                          "0.002",
                           dealii::Patterns::Double(0, 10),
                           "Penalty factor of the pair-penalty "
                           "stabilisation relative to the p-wave modulus. "
+                          "It also penalises the curvature of smooth fields "
+                          "(about 2 % of the strain energy per 0.01 for a "
+                          "mode of 8 spacings), so keep it small. "
                           "Dimensionless.");
         prm.declare_entry("Face quadrature points",
                           "1",
@@ -402,7 +407,11 @@ namespace Spall
           lumped_mass[i] = rho * particle_volume[i];
         }
 
-      // Pair-penalty factor: alpha M V_I / n_I, M the p-wave modulus.
+      // Pair-penalty factor alpha M V_I / n_I, M the p-wave modulus; pair
+      // (I, J) has stiffness factor / |X_IJ|^2, so that the penalty energy
+      // density is alpha M times the mean squared unexplained relative
+      // displacement divided by the pair distance (a strain): smooth fields,
+      // for which that error grows like |X_IJ|^2, are penalised least.
       stabilization_factor.assign(n, 0.0);
       if (parameters.stabilization == Stabilization::pair_penalty)
         {

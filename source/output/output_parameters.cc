@@ -42,8 +42,8 @@ namespace Spall
                           "",
                           dealii::Patterns::Anything(),
                           "Points where displacement, velocity (MLS "
-                          "interpolated) and the stress of the nearest "
-                          "particle are written to probes.csv every "
+                          "interpolated) and stress (MLS interpolant of the "
+                          "particle stresses) are written to probes.csv every "
                           "statistics interval: 'x, y, z; x, y, z; ...' "
                           "(dim values each). Units: m.");
         prm.declare_entry("Test mode",

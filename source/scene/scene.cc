@@ -9,7 +9,15 @@
 #include <spall/time/boundary_conditions.h>
 #include <spall/time/time_parameters.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
+#include <regex>
 #include <sstream>
 
 namespace Spall
@@ -71,6 +79,339 @@ namespace Spall
       parts.push_back(trim(part));
       return parts;
     }
+
+
+
+    /** Join path parts with '/'. */
+    std::string
+    join_path(const std::vector<std::string> &parts)
+    {
+      std::string path;
+      for (const std::string &p : parts)
+        path += (path.empty() ? "" : "/") + p;
+      return path;
+    }
+
+
+
+    /** The entries and subsections declared in one subsection. */
+    struct DeclaredSection
+    {
+      std::vector<std::string> entries;
+      std::vector<std::string> subsections;
+    };
+
+
+
+    /**
+     * The declared parameter tree, keyed by subsection path ("" for the top
+     * level, "Material/Linear elastic" and so on), read back from the
+     * ShortPRM listing of a fresh ParameterHandler.
+     */
+    std::map<std::string, DeclaredSection>
+    declared_tree()
+    {
+      dealii::ParameterHandler prm;
+      Scene::declare_parameters(prm);
+      std::ostringstream listing;
+      prm.print_parameters(listing,
+                           dealii::ParameterHandler::ShortPRM |
+                             dealii::ParameterHandler::KeepDeclarationOrder);
+      std::map<std::string, DeclaredSection> tree;
+      std::vector<std::string>               stack;
+      std::istringstream                     in(listing.str());
+      std::string                            line;
+      while (std::getline(in, line))
+        {
+          const std::string l = trim(line);
+          if (l.rfind("subsection ", 0) == 0)
+            {
+              const std::string name = trim(l.substr(11));
+              tree[join_path(stack)].subsections.push_back(name);
+              stack.push_back(name);
+              tree[join_path(stack)];
+            }
+          else if (l == "end" && !stack.empty())
+            stack.pop_back();
+          else if (l.rfind("set ", 0) == 0)
+            tree[join_path(stack)].entries.push_back(
+              trim(l.substr(4, l.find('=') - 4)));
+        }
+      return tree;
+    }
+
+
+
+    /** "a, b, c". */
+    std::string
+    comma_list(const std::vector<std::string> &names)
+    {
+      std::string list;
+      for (const std::string &n : names)
+        list += (list.empty() ? "" : ", ") + n;
+      return list.empty() ? std::string("(none)") : list;
+    }
+
+
+
+    /** Edit distance of two names, ignoring case. */
+    unsigned int
+    edit_distance(const std::string &a, const std::string &b)
+    {
+      std::vector<unsigned int> row(b.size() + 1);
+      for (unsigned int j = 0; j <= b.size(); ++j)
+        row[j] = j;
+      for (unsigned int i = 1; i <= a.size(); ++i)
+        {
+          unsigned int diagonal = row[0];
+          row[0]                = i;
+          for (unsigned int j = 1; j <= b.size(); ++j)
+            {
+              const unsigned int above = row[j];
+              const bool         same =
+                std::tolower(a[i - 1]) == std::tolower(b[j - 1]);
+              row[j] = std::min(
+                {row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+              diagonal = above;
+            }
+        }
+      return row[b.size()];
+    }
+
+
+
+    /**
+     * "no such entry|subsection in ...; the entries of ... are: ...", with a
+     * "did you mean" when one declared name is close to @p name.
+     */
+    std::string
+    unknown_name_message(const std::string &section_path,
+                         const std::string &name,
+                         const bool         is_subsection,
+                         const std::string &hint = "")
+    {
+      const auto        tree    = declared_tree();
+      const auto        section = tree.find(section_path);
+      const std::string where   = section_path.empty()
+                                    ? std::string("at the top level")
+                                    : "in subsection '" + section_path + "'";
+      const std::string kind    = is_subsection ? "subsection" : "entry";
+      if (section == tree.end())
+        return "no " + kind + " '" + name + "' " + where;
+      const std::vector<std::string> &names =
+        is_subsection ? section->second.subsections : section->second.entries;
+      std::string  closest;
+      unsigned int best = std::max<std::size_t>(2, name.size() / 3) + 1;
+      for (const std::string &n : names)
+        if (const unsigned int d = edit_distance(n, name); d < best)
+          {
+            best    = d;
+            closest = n;
+          }
+      const std::string kinds = is_subsection ? "subsections" : "entries";
+      return "no " + kind + " '" + name + "' " + where +
+             (closest.empty() ? std::string()
+                              : " (did you mean '" + closest + "'?)") +
+             hint +
+             (names.empty()
+                ? "; there are no " + kinds + " there"
+                : "; the " + kinds + " there are: " + comma_list(names)) +
+             " (spall --print-parameters lists them all)";
+    }
+
+
+
+    /** "the value 'v' is not allowed; allowed: pattern". */
+    std::string
+    bad_value_message(const std::string &value, const std::string &pattern)
+    {
+      std::string lower;
+      for (const char c : value)
+        lower += std::tolower(c);
+      const bool not_finite = lower.find("nan") != std::string::npos ||
+                              lower.find("inf") != std::string::npos;
+      return "the value '" + value + "' is " +
+             (not_finite ? "not a finite number" : "not allowed") +
+             "; allowed: " + pattern;
+    }
+
+
+
+    /**
+     * The subsections open before line @p line_number of the parameter text,
+     * and (for @p line_number beyond the end) the lines where each was opened.
+     */
+    std::vector<std::pair<std::string, unsigned int>>
+    open_subsections(const std::string &text, const unsigned int line_number)
+    {
+      std::vector<std::pair<std::string, unsigned int>> stack;
+      std::istringstream                                in(text);
+      std::string                                       line;
+      for (unsigned int n = 1; n < line_number && std::getline(in, line); ++n)
+        {
+          const std::string l = trim(line.substr(0, line.find('#')));
+          if (l.rfind("subsection ", 0) == 0)
+            stack.emplace_back(trim(l.substr(11)), n);
+          else if (l == "end" && !stack.empty())
+            stack.pop_back();
+        }
+      return stack;
+    }
+
+
+
+    std::vector<std::string>
+    names_of(const std::vector<std::pair<std::string, unsigned int>> &stack)
+    {
+      std::vector<std::string> names;
+      for (const auto &s : stack)
+        names.push_back(s.first);
+      return names;
+    }
+
+
+
+    /**
+     * The message for an error of deal.II's parser in @p text (read from
+     * @p file): "file:line: Sub/Entry: what is wrong; what is allowed".
+     * Unrecognised messages are passed on with their location.
+     */
+    std::string
+    parse_error_message(const dealii::ExceptionBase &e,
+                        const std::string           &file,
+                        const std::string           &text)
+    {
+      const std::string message = message_of(e);
+      std::smatch       m;
+      using PH = dealii::ParameterHandler;
+
+      if (dynamic_cast<const PH::ExcUnbalancedSubsections *>(&e) != nullptr)
+        {
+          const auto open =
+            open_subsections(text, std::numeric_limits<unsigned int>::max());
+          if (!open.empty())
+            return file + ":" + std::to_string(open.back().second) +
+                   ": subsection '" + join_path(names_of(open)) +
+                   "' is opened here but never closed: an 'end' is missing";
+          return file + ": " + message;
+        }
+
+      if (!std::regex_search(message, m, std::regex("^Line <([0-9]+)> ")))
+        return message;
+      const unsigned int line_number = std::stoul(m[1]);
+      const std::string  where       = file + ":" + std::to_string(line_number);
+      const std::vector<std::string> stack =
+        names_of(open_subsections(text, line_number));
+
+      if (dynamic_cast<const PH::ExcInvalidEntryForPattern *>(&e) != nullptr &&
+          std::regex_search(message,
+                            m,
+                            std::regex("The entry value (.*) for the entry "
+                                       "named (.*) does not match the given "
+                                       "pattern: (.*)$")))
+        {
+          std::vector<std::string> path = stack;
+          path.push_back(m[2]);
+          return where + ": " + join_path(path) + ": " +
+                 bad_value_message(m[1], m[3]);
+        }
+
+      if (dynamic_cast<const PH::ExcNoSubsection *>(&e) != nullptr)
+        {
+          std::string        name = "?";
+          std::istringstream in(text);
+          std::string        line;
+          for (unsigned int n = 1; std::getline(in, line); ++n)
+            if (n == line_number)
+              {
+                const std::string l = trim(line.substr(0, line.find('#')));
+                name = trim(l.substr(std::min<std::size_t>(l.size(), 11)));
+              }
+          return where + ": " +
+                 unknown_name_message(join_path(stack),
+                                      name,
+                                      true,
+                                      stack.empty()
+                                        ? ""
+                                        : " (or is an 'end' missing above "
+                                          "this line?)");
+        }
+
+      if (dynamic_cast<const PH::ExcCannotParseLine *>(&e) != nullptr)
+        {
+          if (std::regex_search(message,
+                                m,
+                                std::regex("No entry with name <(.*)> was "
+                                           "declared")))
+            {
+              std::vector<std::string> path = stack;
+              path.push_back(m[1]);
+              return where + ": " + join_path(path) + ": " +
+                     unknown_name_message(join_path(stack), m[1], false);
+            }
+          if (message.find("no subsection to leave") != std::string::npos)
+            return where +
+                   ": 'end' without a matching 'subsection' (each 'end' "
+                   "closes the subsection opened last)";
+          const std::string expected =
+            "each line must be 'set Entry = value', 'subsection Name', "
+            "'end', 'include File' or a # comment";
+          if (std::regex_search(message,
+                                m,
+                                std::regex("The line <(.*)> could not be "
+                                           "parsed")))
+            return where + ": cannot parse the line '" + m[1].str() + "'" +
+                   (stack.empty()
+                      ? std::string()
+                      : " in subsection '" + join_path(stack) + "'") +
+                   ": " + expected;
+          if (message.find("Invalid format of 'set'") != std::string::npos)
+            return where + ": invalid 'set' statement: expected 'set Entry "
+                           "= value'";
+        }
+
+      // Anything else: deal.II's own text after the location.
+      const auto colon = message.find(">: ");
+      return where + ": " +
+             (colon == std::string::npos ? message : message.substr(colon + 3));
+    }
+
+
+
+    /**
+     * The message for an error of ParameterHandler::set() for the entry
+     * @p path of an override.
+     */
+    std::string
+    override_error_message(const dealii::ExceptionBase    &e,
+                           const std::vector<std::string> &path)
+    {
+      const std::string              message = message_of(e);
+      const std::vector<std::string> section(path.begin(), path.end() - 1);
+      if (dynamic_cast<const dealii::ParameterHandler::ExcEntryUndeclared *>(
+            &e) != nullptr)
+        {
+          // Report the first part of the path that does not exist.
+          const auto               tree = declared_tree();
+          std::vector<std::string> known;
+          for (const std::string &p : section)
+            {
+              const auto &subsections = tree.at(join_path(known)).subsections;
+              if (std::find(subsections.begin(), subsections.end(), p) ==
+                  subsections.end())
+                return unknown_name_message(join_path(known), p, true);
+              known.push_back(p);
+            }
+          return unknown_name_message(join_path(section), path.back(), false);
+        }
+      std::smatch m;
+      if (std::regex_search(message,
+                            m,
+                            std::regex("The string <(.*)> does not match the "
+                                       "given pattern <(.*)>")))
+        return bad_value_message(m[1], m[2]);
+      return message;
+    }
   } // namespace
 
 
@@ -116,9 +457,19 @@ namespace Spall
       input_text = default_scene_text();
     else
       {
+        errno = 0;
         std::ifstream in(file);
         if (!in)
-          throw InputError("", "cannot open the scene file '" + file + "'");
+          throw InputError("",
+                           "cannot open the scene file '" + file + "'" +
+                             (errno != 0
+                                ? std::string(": ") + std::strerror(errno)
+                                : std::string()));
+        // An ifstream opens a directory without complaint and reads nothing.
+        if (std::filesystem::is_directory(file))
+          throw InputError("",
+                           "the scene file '" + file +
+                             "' is a directory; give a .prm file");
         std::ostringstream buffer;
         buffer << in.rdbuf();
         input_text = buffer.str();
@@ -132,7 +483,7 @@ namespace Spall
       }
     catch (const dealii::ExceptionBase &e)
       {
-        throw InputError("", message_of(e));
+        throw InputError("", parse_error_message(e, filename, input_text));
       }
 
     for (const std::string &o : overrides)
@@ -156,9 +507,8 @@ namespace Spall
             for (; depth > 0; --depth)
               prm.leave_subsection();
             throw InputError("",
-                             "--set '" + o + "': " + message_of(e) +
-                               " (is the entry's path right? Use "
-                               "--print-parameters to list them)");
+                             "--set '" + o + "': " + join_path(path) + ": " +
+                               override_error_message(e, path));
           }
         for (; depth > 0; --depth)
           prm.leave_subsection();

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <iostream>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -60,7 +61,8 @@ namespace Spall
                             "x, y, z",
                             dealii::Patterns::MultipleSelection("x|y|z"),
                             "Components of the velocity that are "
-                            "prescribed; the others are free.");
+                            "prescribed; the others are free. 'x, y, z' "
+                            "means all components in 2D too.");
         }
         prm.leave_subsection();
         prm.enter_subsection("Pressure");
@@ -206,11 +208,28 @@ namespace Spall
             for (char &ch : message)
               if (ch == '\n')
                 ch = ' ';
+            // muparser says "Message: <...> Formula: <...> Token: <...>
+            // Position: <...>"; keep what it found and where.
+            std::smatch m;
+            if (std::regex_search(message,
+                                  m,
+                                  std::regex("Message: *<([^>]*)> *Formula: "
+                                             "*<([^>]*)>.*Position: *<([0-9]+)"
+                                             ">")))
+              message = dealii::Utilities::trim(m[1].str()) + " in '" +
+                        dealii::Utilities::trim(m[2].str()) + "' at position " +
+                        m[3].str();
+            std::string names = variables;
+            for (const auto &c : all_constants)
+              names += "," + c.first;
             throw InputError(entry,
                              "cannot parse the expression '" + expression +
                                "'" +
-                               (message.empty() ? std::string() :
-                                                  " (" + message + ")"));
+                               (message.empty() ? std::string()
+                                                : ": " + message) +
+                               "; expressions use muparser syntax (e.g. "
+                               "'if(t < T, sin(pi*t/T)^2, 0)') in the names " +
+                               names);
           }
         return function;
       }
@@ -234,8 +253,12 @@ namespace Spall
           first_components(prm.get("Function expression"), dim);
         velocity_constants = prm.get("Function constants");
         velocity_components.assign(dim, false);
-        for (const auto &c :
-             dealii::Utilities::split_string_list(prm.get("Components"), ','))
+        auto components =
+          dealii::Utilities::split_string_list(prm.get("Components"), ',');
+        // "x, y, z" (the default) means every component, also in 2D.
+        if (dim == 2 && components.size() == 3)
+          components.pop_back();
+        for (const auto &c : components)
           {
             const unsigned int d = c[0] - 'x';
             if (d >= dim)

@@ -133,8 +133,8 @@ namespace Spall
              external_work = 0, damping_work = 0, initial_energy = 0;
       double energy_error = 0, max_energy_error = 0;
 
-      EFG::CSRRows<double>      probe_shape;
-      std::vector<unsigned int> probe_particle;
+      /** MLS rows of the probe points. */
+      EFG::CSRRows<double> probe_shape;
     };
 
 
@@ -333,7 +333,7 @@ namespace Spall
       std::vector<double> row = {time};
       const auto         &u   = subdomain->displacement;
       const auto         &v   = subdomain->velocity;
-      for (unsigned int p = 0; p < probe_particle.size(); ++p)
+      for (unsigned int p = 0; p < probe_shape.n_rows(); ++p)
         {
           dealii::Tensor<1, dim> up, vp;
           for (unsigned int k = probe_shape.start[p];
@@ -347,10 +347,18 @@ namespace Spall
             row.push_back(up[d]);
           for (unsigned int d = 0; d < dim; ++d)
             row.push_back(vp[d]);
-          const unsigned int      i = probe_particle[p];
-          const Material::Tensor2 s =
-            cauchy_stress(subdomain->first_piola_stress()[i],
-                          subdomain->deformation_gradient()[i]);
+          // Stress at the probe point: the MLS interpolant of the
+          // particles' Cauchy stresses.
+          Material::Tensor2 s;
+          for (unsigned int k = probe_shape.start[p];
+               k < probe_shape.start[p + 1];
+               ++k)
+            {
+              const unsigned int i = probe_shape.node[k];
+              s += probe_shape.coefficient[k] *
+                   cauchy_stress(subdomain->first_piola_stress()[i],
+                                 subdomain->deformation_gradient()[i]);
+            }
           row.push_back(s[0][0]);
           row.push_back(s[1][1]);
           row.push_back(s[2][2]);
@@ -445,7 +453,8 @@ namespace Spall
         {"external_work", "J", false},
         {"damping_work", "J", false},
         {"energy_balance_error", "-", false},
-        {"max_velocity", "m/s", false}};
+        {"max_velocity", "m/s", false},
+        {"max_displacement", "m", false}};
       for (unsigned int d = 0; d < dim; ++d)
         columns.push_back({std::string("momentum_") + char('x' + d),
                            "kg m/s",
@@ -459,7 +468,6 @@ namespace Spall
           std::vector<dealii::Point<dim>> points;
           std::vector<Output::StatisticsFile::Column> probe_columns = {
             {"time", "s", false}};
-          const auto &X = subdomain->particles().position;
           for (unsigned int p = 0; p < output_parameters.probe_points.size();
                ++p)
             {
@@ -467,11 +475,6 @@ namespace Spall
               for (unsigned int d = 0; d < dim; ++d)
                 x[d] = output_parameters.probe_points[p][d];
               points.push_back(x);
-              unsigned int nearest = 0;
-              for (unsigned int i = 1; i < n; ++i)
-                if (X[i].distance_square(x) < X[nearest].distance_square(x))
-                  nearest = i;
-              probe_particle.push_back(nearest);
               const std::string prefix = "p" + std::to_string(p) + "_";
               for (const char *q : {"u", "v"})
                 for (unsigned int d = 0; d < dim; ++d)
@@ -526,9 +529,14 @@ namespace Spall
       // Statistics of time t; v holds the integer-step velocity only in the
       // momentum column's sense of v^{n+1/2} (the difference is O(dt)).
       auto statistics_row = [&]() {
-        double vmax = 0;
+        // Largest nodal velocity and displacement parameters (they show
+        // modes that the MLS interpolant smooths away, e.g. hourglass).
+        double vmax = 0, umax = 0;
         for (unsigned int i = 0; i < n; ++i)
-          vmax = std::max(vmax, v[i].norm());
+          {
+            vmax = std::max(vmax, v[i].norm());
+            umax = std::max(umax, u[i].norm());
+          }
         std::vector<double> row = {t,
                                    double(step),
                                    dt,
@@ -538,7 +546,8 @@ namespace Spall
                                    external_work,
                                    damping_work,
                                    energy_error,
-                                   vmax};
+                                   vmax,
+                                   umax};
         for (unsigned int d = 0; d < dim; ++d)
           row.push_back(deterministic_sum(
             n, [&](const unsigned int i) { return m[i] * v[i][d]; }));
@@ -561,6 +570,7 @@ namespace Spall
       Vector       dv(n);
       std::vector<index_type> constrained;
       double                  pending_reaction_work = 0;
+      double                  pending_damping_work  = 0;
 
       // One pass of the loop per time level t^n: the velocity to t^{n+1/2}
       // and the constraint correction, which is a reaction force r^n =
@@ -578,18 +588,16 @@ namespace Spall
 
           // v^{n-1/2} -> v^{n+1/2} (for the final level, v^{n-1/2} -> v^n).
           const double step_to = final_level ? 0.5 * h_prev : h_avg;
+          const double d1      = 1 - 0.5 * c * step_to;
+          const double d2      = 1 / (1 + 0.5 * c * step_to);
           {
             dealii::TimerOutput::Scope scope(timer, "time integration");
-            const double               d1 = 1 - 0.5 * c * step_to;
-            const double               d2 = 1 / (1 + 0.5 * c * step_to);
-            damping_work += deterministic_sum(n, [&](const unsigned int i) {
-              const dealii::Tensor<1, dim> v_old = v[i];
-              v[i] = (d1 * v[i] + step_to * a[i]) * d2;
-              if (c == 0)
-                return 0.0;
-              return c * step_to * m[i] *
-                     (0.25 * (v_old + v[i]).norm_square());
-            });
+            tbb::parallel_for(tbb::blocked_range<unsigned int>(0, n, 4096),
+                              [&](const tbb::blocked_range<unsigned int> &r) {
+                                for (unsigned int i = r.begin(); i < r.end();
+                                     ++i)
+                                  v[i] = (d1 * v[i] + step_to * a[i]) * d2;
+                              });
           }
           {
             dealii::TimerOutput::Scope scope(timer, "velocity constraints");
@@ -597,32 +605,72 @@ namespace Spall
               v, t + 0.5 * h, dv, constrained);
           }
 
-          // Energies of t^n. The dense pass uses v^n = v^{n+1/2} - (h_avg -
-          // h_prev/2) a^n; constrained nodes are corrected sparsely below.
+          // Energies of t^n. v^n = v^{n-1/2} + w (v^{n+1/2} - v^{n-1/2})
+          // with w = (h_prev / 2) / step_to, and v^{n-1/2} recovered from
+          // the update, ((v^{n+1/2} - dv) / d2 - step_to a^n) / d1. The
+          // dense pass takes dv = 0; constrained nodes are corrected
+          // sparsely below.
           {
             dealii::TimerOutput::Scope scope(timer, "time integration");
-            const double back = final_level ? 0.0 : h_avg - 0.5 * h_prev;
+            const double w = step_to > 0 ? 0.5 * h_prev / step_to : 1.0;
+            auto         previous = [&](const unsigned int           i,
+                                const dealii::Tensor<1, dim> &correction) {
+              return ((v[i] - correction) / d2 - step_to * a[i]) / d1;
+            };
             kinetic = deterministic_sum(n, [&](const unsigned int i) {
-              return 0.5 * m[i] * (v[i] - back * a[i]).norm_square();
+              const dealii::Tensor<1, dim> vm = previous(i, {});
+              return 0.5 * m[i] * (vm + w * (v[i] - vm)).norm_square();
             });
-            const double share = (step_to > 0 ? back / step_to : 0.0);
-            // The reaction of t^{n-1} over du^{n-1/2} belongs to t^n.
+            // The reaction and damping forces of t^{n-1} over du^{n-1/2}
+            // belong to t^n.
             external_work += pending_reaction_work;
+            damping_work += pending_damping_work;
             pending_reaction_work = 0;
+            pending_damping_work  = 0;
+            // Damping force of t^n: -c m (v^{n-1/2} + v_trial^{n+1/2}) / 2,
+            // as the damped update applies it; its work over
+            // (du^{n-1/2} + du^{n+1/2}) / 2, split like the reaction's.
+            auto damping = [&](const unsigned int           i,
+                               const dealii::Tensor<1, dim> &vm,
+                               const dealii::Tensor<1, dim> &v_trial,
+                               double                       &later) {
+              const dealii::Tensor<1, dim> f = 0.5 * c * m[i] * (vm + v_trial);
+              later += 0.5 * h * (f * v[i]);
+              return 0.5 * h_prev * (f * vm);
+            };
+            if (c > 0)
+              {
+                std::vector<double> later(n);
+                damping_work += deterministic_sum(n, [&](const unsigned int i) {
+                  later[i] = 0;
+                  return damping(i, previous(i, {}), v[i], later[i]);
+                });
+                for (const double l : later)
+                  pending_damping_work += l;
+                for (const index_type i : constrained)
+                  {
+                    double later_exact = 0, later_approx = 0;
+                    damping_work +=
+                      damping(i, previous(i, dv[i]), v[i] - dv[i], later_exact) -
+                      damping(i, previous(i, {}), v[i], later_approx);
+                    pending_damping_work += later_exact - later_approx;
+                  }
+              }
             for (const index_type i : constrained)
               {
-                const dealii::Tensor<1, dim> v_approx = v[i] - back * a[i];
-                const dealii::Tensor<1, dim> v_exact  = v_approx - share * dv[i];
-                kinetic += 0.5 * m[i] *
-                           (v_exact.norm_square() - v_approx.norm_square());
-                // Reaction work over (du^{n-1/2} + du^{n+1/2}) / 2.
+                const dealii::Tensor<1, dim> vm_approx = previous(i, {});
+                const dealii::Tensor<1, dim> vm_exact  = previous(i, dv[i]);
+                kinetic +=
+                  0.5 * m[i] *
+                  ((vm_exact + w * (v[i] - vm_exact)).norm_square() -
+                   (vm_approx + w * (v[i] - vm_approx)).norm_square());
+                // Reaction r^n = M dv / step_to, its work over
+                // (du^{n-1/2} + du^{n+1/2}) / 2, split between t^n and
+                // t^{n+1}.
                 if (step_to > 0)
                   {
-                    const dealii::Tensor<1, dim> r =
-                      m[i] * dv[i] / step_to;
-                    const dealii::Tensor<1, dim> v_before =
-                      v[i] - step_to * a[i] - dv[i];
-                    external_work += 0.5 * h_prev * (r * v_before);
+                    const dealii::Tensor<1, dim> r = m[i] * dv[i] / step_to;
+                    external_work += 0.5 * h_prev * (r * vm_exact);
                     pending_reaction_work += 0.5 * h * (r * v[i]);
                   }
                 dv[i] = dealii::Tensor<1, dim>();

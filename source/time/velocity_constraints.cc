@@ -93,35 +93,27 @@ namespace Spall
             }
           Eigen::SparseMatrix<double> C(m, mass.size());
           C.setFromTriplets(triplets.begin(), triplets.end());
-          const Eigen::SparseMatrix<double> A = C * C.transpose();
+          // Constraints at the face centres of neighbouring boundary cells
+          // can be (nearly) dependent, e.g. along the edges of a box fixed
+          // on all faces. A tiny diagonal shift keeps the system positive
+          // definite; it changes the correction only in those dependent
+          // directions, where consistent targets are met anyway, and
+          // elsewhere by a relative 1e-10.
+          Eigen::SparseMatrix<double> A = C * C.transpose();
+          double                      mean_diagonal = 0;
+          for (unsigned int i = 0; i < m; ++i)
+            mean_diagonal += A.coeff(i, i) / m;
+          for (unsigned int i = 0; i < m; ++i)
+            A.coeffRef(i, i) += 1e-10 * mean_diagonal;
           f->ldlt.compute(A);
-          bool         ok = (f->ldlt.info() == Eigen::Success);
-          double       d_max = 0, d_min = 0;
-          unsigned int worst = 0;
-          if (ok)
-            {
-              const auto D = f->ldlt.vectorD();
-              d_max        = D.maxCoeff();
-              d_min        = d_max;
-              for (unsigned int i = 0; i < m; ++i)
-                if (D[i] < d_min)
-                  {
-                    d_min = D[i];
-                    worst = i;
-                  }
-              ok = (d_min > 1e-10 * d_max);
-            }
-          if (!ok)
+          if (f->ldlt.info() != Eigen::Success ||
+              f->ldlt.vectorD().minCoeff() <= 0)
             {
               std::ostringstream message;
-              message << "the velocity constraints on component " << c
-                      << " are linearly dependent (near the point ";
-              const auto &x = rows[f->rows[worst]].location;
-              for (unsigned int d = 0; d < dim; ++d)
-                message << (d ? ", " : "") << x[d];
-              message << "): two boundary conditions constrain the same "
-                         "motion there. Check for overlapping fixed, "
-                         "symmetry and velocity boundaries.";
+              message << "the " << m << " velocity constraints on component "
+                      << c
+                      << " could not be factorised (the system is not "
+                         "positive definite)";
               throw std::runtime_error(message.str());
             }
           factorization.push_back(std::move(f));

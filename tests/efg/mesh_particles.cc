@@ -290,6 +290,30 @@ TEST(MeshParticles, QuadMshV2)
     }
 }
 
+TEST(MeshParticles, PlanarMeshOffTheXYPlane)
+{
+  // Two unit squares in the plane z = 0.3 are fine; lifting one node out
+  // of that plane is refused.
+  const auto write = [](const std::string &file, const double z5) {
+    std::ofstream out(file);
+    out << "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n6\n"
+        << "1 0 0 0.3\n2 1 0 0.3\n3 2 0 0.3\n4 0 1 0.3\n5 1 1 " << z5
+        << "\n6 2 1 0.3\n$EndNodes\n$Elements\n2\n"
+        << "1 3 2 1 1 1 2 5 4\n2 3 2 1 1 2 3 6 5\n$EndElements\n";
+  };
+  const std::string file = testing::TempDir() + "spall_lifted_quads.msh";
+  write(file, 0.3);
+  const ParticleCloud<2> cloud = particles_from_mesh<2>(file);
+  expect_valid(cloud);
+  EXPECT_EQ(cloud.n_particles(), 2u);
+  EXPECT_NEAR(total_measure(cloud), 2, 1e-15);
+
+  write(file, 0.4);
+  const std::string m = error_of([&] { particles_from_mesh<2>(file); });
+  EXPECT_NE(m.find("plane"), std::string::npos) << m;
+  std::remove(file.c_str());
+}
+
 TEST(MeshParticles, DistortedHexNeedsTwoPointsPerDirection)
 {
   const std::string      file = data("twisted_hex.msh");
@@ -457,8 +481,8 @@ TEST(MeshParticles, ErrorsNameTheFileAndElement)
   expect_contains(m, "face_quadrature_points");
 
   // Files gmsh cannot read: a clear error, and gmsh still works after
-  // it. A syntax error in the middle of a .geo breaks gmsh 4.8's parser
-  // until gmsh is restarted, which the reader does when it detects that.
+  // it. (A syntax error in the middle of a .geo leaves the rest of the
+  // file in gmsh 4.8's lexer, which the reader has to drain.)
   const std::string garbage = testing::TempDir() + "spall_garbage.msh";
   const std::string bad_geo = testing::TempDir() + "spall_bad.geo";
   {

@@ -54,7 +54,7 @@ namespace Spall
        * peaked kernel. Must be > 0; ignored by the cubic spline.
        * Dimensionless.
        */
-      double exponential_shape = 0.3;
+      double exponential_shape = 0.4;
 
       /**
        * The value @p w = w(q) and the slope @p dw_dq = dw/dq at the

@@ -117,7 +117,9 @@ namespace Spall
      * @param radius, length Units: m. The lateral surface is polygonal with
      * vertices on the circle, so the mesh volume falls short of pi R^2 L by
      * about (spacing / R)^2 / 6 relative (0.26 % at spacing R/8).
-     * @param spacing Target element size. Units: m.
+     * @param spacing Target element size (Units: m); quadrilaterals made
+     * by recombining triangles of that size come out smaller, so there
+     * are about 1.5 pi R^2 L / spacing^3 particles.
      * @param face_quadrature_points As MeshParticleOptions. The cells are
      * extruded quadrilaterals (or triangles), so 1 suffices for the
      * invariant and for exact volumes.
@@ -126,6 +128,9 @@ namespace Spall
      * @p base_center), 2 on the top. Material id 0. The description
      * reports the number of particles and the relative difference between
      * the summed cell volumes and pi R^2 L.
+     *
+     * @throws std::runtime_error for axis > 2, radius or length <= 0,
+     * spacing outside (0, radius], or face_quadrature_points not 1 or 2.
      */
     ParticleCloud<3> particles_in_cylinder(const dealii::Point<3> &base_center,
                                            unsigned int            axis,

@@ -38,10 +38,10 @@ namespace Spall
     struct Parameters
     {
       KernelType    kernel                    = KernelType::exponential;
-      double        exponential_shape         = 0.3;
+      double        exponential_shape         = 0.4;
       double        dilation                  = 1.6;
       Stabilization stabilization             = Stabilization::pair_penalty;
-      double        stabilization_coefficient = 0.05;
+      double        stabilization_coefficient = 0.002;
       unsigned int  face_quadrature_points    = 1;
 
       static void
@@ -218,7 +218,7 @@ namespace Spall
 
       std::vector<double> particle_volume;
       std::vector<double> lumped_mass;
-      /** Stabilisation stiffness factor of each particle. Units: N m. */
+      /** Pair-penalty factor of each particle. Units: N m. */
       std::vector<double> stabilization_factor;
 
       /** SCNI gradients G_IJ (row I) and values N_J(X_I) (same pattern). */

@@ -42,9 +42,10 @@ namespace Spall
           dealii::Function<dim>          *target);
 
       /**
-       * Factorise C M^-1 C^T per component. Throws std::runtime_error when
-       * the constraints are linearly dependent (e.g. two constraints at the
-       * same point).
+       * Factorise C M^-1 C^T per component, with a diagonal shift of 1e-10
+       * of its mean diagonal so that (nearly) dependent constraints, which
+       * the face centres of a box's edges produce, are tolerated. Throws
+       * std::runtime_error if the factorisation fails nevertheless.
        */
       void
       initialize(const std::vector<double> &mass);
