@@ -5,13 +5,14 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build ccache pkg-config
+  build-essential cmake ccache pkg-config
   libdeal.ii-dev            # deal.II 9.4 with Trilinos, p4est, PETSc, gmsh, Boost, TBB, MPI
   gmsh libgmsh-dev          # mesher and its C++ API
   libeigen3-dev
   libtbb-dev
   numdiff
   python3-matplotlib python3-numpy
+  libgtest-dev              # the test suite (GoogleTest)
   clang-format
 )
 if [ "${SPALL_WITH_LAMMPS:-0}" = 1 ]; then

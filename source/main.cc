@@ -45,10 +45,6 @@ values, energy guard), 3 internal error.
 int
 main(int argc, char **argv)
 {
-  // deal.II's libraries (Trilinos, PETSc) expect MPI to be initialised;
-  // threads stay under TBB's control (and --threads).
-  dealii::Utilities::MPI::MPI_InitFinalize mpi(
-    argc, argv, dealii::numbers::invalid_unsigned_int);
   std::string              scene_file;
   std::vector<std::string> overrides;
   bool                     validate = false;
@@ -57,7 +53,7 @@ main(int argc, char **argv)
     {
       for (int i = 1; i < argc; ++i)
         {
-          const std::string arg = argv[i];
+          const std::string arg  = argv[i];
           auto              next = [&]() -> std::string {
             if (i + 1 >= argc)
               throw Spall::InputError("", "option " + arg + " needs a value");
@@ -72,10 +68,10 @@ main(int argc, char **argv)
             {
               dealii::ParameterHandler prm;
               Spall::Scene::declare_parameters(prm);
-              prm.print_parameters(std::cout,
-                                   dealii::ParameterHandler::PRM |
-                                     dealii::ParameterHandler::
-                                       KeepDeclarationOrder);
+              prm.print_parameters(
+                std::cout,
+                dealii::ParameterHandler::PRM |
+                  dealii::ParameterHandler::KeepDeclarationOrder);
               return 0;
             }
           else if (arg == "--print-default-scene")
@@ -124,6 +120,11 @@ main(int argc, char **argv)
       return 1;
     }
 
+  // deal.II's libraries (Trilinos, PETSc) expect MPI to be initialised;
+  // it takes a good part of a second, so only runs pay for it. Threads
+  // stay under TBB's control (and --threads).
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(
+    argc, argv, dealii::numbers::invalid_unsigned_int);
   std::unique_ptr<tbb::global_control> thread_limit;
   if (threads > 0)
     thread_limit = std::make_unique<tbb::global_control>(
@@ -156,8 +157,8 @@ main(int argc, char **argv)
   catch (const Spall::InputError &e)
     {
       std::cerr << "spall: "
-                << (scene ? scene->describe(e) :
-                            std::string("error: ") + e.what())
+                << (scene ? scene->describe(e)
+                          : std::string("error: ") + e.what())
                 << "\n";
       return 1;
     }

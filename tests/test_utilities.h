@@ -31,8 +31,8 @@ namespace SpallTest
   inline std::string
   scratch_dir(const std::string &name)
   {
-    const auto dir = std::filesystem::temp_directory_path() /
-                     ("spall-test-" + name);
+    const auto dir =
+      std::filesystem::temp_directory_path() / ("spall-test-" + name);
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir.string();
@@ -44,19 +44,19 @@ namespace SpallTest
    * the output directory.
    */
   inline std::string
-  run_scene(const std::string              &scene,
-            const std::string              &name,
-            std::vector<std::string>        overrides,
-            Spall::RunResult               *result = nullptr)
+  run_scene(const std::string       &scene,
+            const std::string       &name,
+            std::vector<std::string> overrides,
+            Spall::RunResult        *result = nullptr)
   {
     const std::string dir = scratch_dir(name);
     overrides.insert(overrides.begin(),
                      {"Output/Output directory=" + dir,
                       "Output/Write particles=false",
                       "Output/Test mode=true"});
-    const Spall::Scene scene_(source_dir() + "/parameter_files/" + scene,
+    const Spall::Scene     scene_(source_dir() + "/parameter_files/" + scene,
                               overrides);
-    std::ostringstream log;
+    std::ostringstream     log;
     const Spall::RunResult r = Spall::run_scene(scene_, false, log);
     if (result)
       *result = r;

@@ -45,7 +45,7 @@ namespace Spall
       for (unsigned int d = 0; d < dim; ++d)
         {
           const double length = upper[d] - lower[d];
-          n[d] = std::max(1L, std::lround(length / spacing));
+          n[d]                = std::max(1L, std::lround(length / spacing));
         }
       return n;
     }
@@ -78,8 +78,8 @@ namespace Spall
 
       ParticleCloud<dim> cloud;
       cloud.position.reserve(n_total);
-      const unsigned int points_per_face = (dim == 2 ? 1 : n_face_points) *
-                                           n_face_points;
+      const unsigned int points_per_face =
+        (dim == 2 ? 1 : n_face_points) * n_face_points;
       cloud.face_point.reserve(n_total * 2 * dim * points_per_face);
 
       std::array<unsigned int, dim> index{};
@@ -108,9 +108,8 @@ namespace Spall
                   on_boundary ? 2 * d + side : interior_face;
                 // The face spans the two (one in 2D) other axes.
                 const unsigned int a = (d + 1) % dim, b = (d + 2) % dim;
-                const double       face_area =
-                  (dim == 2 ? h[a] : h[a] * h[b]);
-                const unsigned int nb = (dim == 2 ? 1 : n_face_points);
+                const double       face_area = (dim == 2 ? h[a] : h[a] * h[b]);
+                const unsigned int nb        = (dim == 2 ? 1 : n_face_points);
                 for (unsigned int i = 0; i < n_face_points; ++i)
                   for (unsigned int j = 0; j < nb; ++j)
                     {
@@ -140,13 +139,13 @@ namespace Spall
 
 
 
-#define INSTANTIATE(dim)                                                     \
-  template ParticleCloud<dim> particles_in_box<dim>(                              \
-    const dealii::Point<dim> &,                                              \
-    const dealii::Point<dim> &,                                              \
-    const std::array<unsigned int, dim> &,                                   \
-    const unsigned int);                                                     \
-  template std::array<unsigned int, dim> lattice_subdivisions<dim>(               \
+#define INSTANTIATE(dim)                                            \
+  template ParticleCloud<dim> particles_in_box<dim>(                \
+    const dealii::Point<dim> &,                                     \
+    const dealii::Point<dim> &,                                     \
+    const std::array<unsigned int, dim> &,                          \
+    const unsigned int);                                            \
+  template std::array<unsigned int, dim> lattice_subdivisions<dim>( \
     const dealii::Point<dim> &, const dealii::Point<dim> &, const double);
     SPALL_INSTANTIATE(INSTANTIATE)
 #undef INSTANTIATE

@@ -16,9 +16,8 @@ namespace Spall
     void
     GeometryParameters::declare_parameters(dealii::ParameterHandler &prm)
     {
-      const auto point = dealii::Patterns::List(dealii::Patterns::Double(),
-                                                2,
-                                                3);
+      const auto point =
+        dealii::Patterns::List(dealii::Patterns::Double(), 2, 3);
       prm.enter_subsection("Geometry");
       {
         prm.declare_entry("Region",
@@ -127,9 +126,9 @@ namespace Spall
       prm.enter_subsection("Geometry");
       {
         const std::string r = prm.get("Region");
-        region              = (r == "box"      ? Region::box :
-                               r == "cylinder" ? Region::cylinder :
-                                                 Region::mesh);
+        region              = (r == "box"        ? Region::box
+                               : r == "cylinder" ? Region::cylinder
+                                                 : Region::mesh);
         spacing             = prm.get_double("Particle spacing");
         if (!(spacing > 0))
           throw InputError("Geometry/Particle spacing",
@@ -273,8 +272,8 @@ namespace Spall
 
 
 
-#define INSTANTIATE(dim)                                            \
-  template ParticleCloud<dim> make_particle_cloud<dim>(             \
+#define INSTANTIATE(dim)                                \
+  template ParticleCloud<dim> make_particle_cloud<dim>( \
     const GeometryParameters &, const Idealization, const unsigned int);
     SPALL_INSTANTIATE(INSTANTIATE)
 #undef INSTANTIATE

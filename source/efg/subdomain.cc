@@ -47,13 +47,16 @@ namespace Spall
           "and cost more neighbours. Dimensionless.");
         prm.declare_entry(
           "Stabilization",
-          "pair penalty",
+          "none",
           dealii::Patterns::Selection("none|pair penalty"),
           "Control of zero-energy modes of nodal integration on top of "
           "stabilised conforming nodal integration (SCNI): none, or a "
           "conservative penalty on the part of each neighbour pair's "
           "relative displacement that the smoothed gradient does not "
-          "explain (zero for linear fields).");
+          "explain (zero for linear fields). SCNI alone keeps the "
+          "hourglass pattern of a lattice bounded (tests/time/energy.cc); "
+          "the penalty costs about 3-4 times the internal-force time "
+          "(doc/performance.md), so it is off by default.");
         prm.declare_entry("Stabilization coefficient",
                           "0.002",
                           dealii::Patterns::Double(0, 10),
@@ -86,9 +89,9 @@ namespace Spall
         dilation          = prm.get_double("Dilation");
         if (!(dilation > 0))
           throw InputError("EFG/Dilation", "the dilation must be positive");
-        stabilization = (prm.get("Stabilization") == "none" ?
-                           Stabilization::none :
-                           Stabilization::pair_penalty);
+        stabilization =
+          (prm.get("Stabilization") == "none" ? Stabilization::none
+                                              : Stabilization::pair_penalty);
         stabilization_coefficient = prm.get_double("Stabilization coefficient");
         face_quadrature_points    = prm.get_integer("Face quadrature points");
       }
@@ -245,8 +248,8 @@ namespace Spall
       };
       std::vector<Row> rows(n);
 
-      auto failure = [&](const unsigned int        particle,
-                         const dealii::Point<dim> &x,
+      auto failure = [&](const unsigned int          particle,
+                         const dealii::Point<dim>   &x,
                          const SingularMomentMatrix &e) {
         std::ostringstream message;
         message << "EFG/Dilation = " << parameters.dilation
@@ -266,8 +269,8 @@ namespace Spall
       tbb::parallel_for(
         tbb::blocked_range<unsigned int>(0, n, 256),
         [&](const tbb::blocked_range<unsigned int> &range) {
-          std::vector<index_type>             neighbors;
-          std::vector<double>                 values;
+          std::vector<index_type>                                    neighbors;
+          std::vector<double>                                        values;
           std::vector<std::pair<index_type, dealii::Tensor<1, dim>>> acc;
           std::vector<std::pair<index_type, double>>                 vals;
           for (unsigned int i = range.begin(); i < range.end(); ++i)
@@ -368,8 +371,7 @@ namespace Spall
       value.resize(gradient.start[n]);
       tbb::parallel_for(tbb::blocked_range<unsigned int>(0, n, 1024),
                         [&](const tbb::blocked_range<unsigned int> &range) {
-                          for (unsigned int i = range.begin();
-                               i < range.end();
+                          for (unsigned int i = range.begin(); i < range.end();
                                ++i)
                             {
                               const unsigned int s = gradient.start[i];
@@ -415,7 +417,7 @@ namespace Spall
       stabilization_factor.assign(n, 0.0);
       if (parameters.stabilization == Stabilization::pair_penalty)
         {
-          const double c = material.reference_wave_speed();
+          const double c       = material.reference_wave_speed();
           const double modulus = rho * c * c;
           for (unsigned int i = 0; i < n; ++i)
             {
@@ -437,14 +439,12 @@ namespace Spall
         material.initialize_state(state.data() + std::size_t(i) * n_state);
 
       // Thread blocks: contiguous ranges with their own force buffers.
-      const unsigned int n_blocks =
-        std::max(1u,
-                 std::min<unsigned int>(tbb::info::default_concurrency(),
-                                        n / 64));
+      const unsigned int n_blocks = std::max(
+        1u, std::min<unsigned int>(tbb::info::default_concurrency(), n / 64));
       block_start.resize(n_blocks + 1);
       for (unsigned int b = 0; b <= n_blocks; ++b)
-        block_start[b] = static_cast<unsigned int>((std::uint64_t(n) * b) /
-                                                   n_blocks);
+        block_start[b] =
+          static_cast<unsigned int>((std::uint64_t(n) * b) / n_blocks);
       block_touched.assign(n_blocks, {n, 0});
       block_force.resize(n_blocks > 1 ? n_blocks : 0);
       for (unsigned int b = 0; b < n_blocks; ++b)
@@ -523,15 +523,15 @@ namespace Spall
       Material::Tensor2      Fc[chunk], Pc[chunk];
       dealii::Tensor<2, dim> Q[chunk];
       std::vector<double>    scratch_state(probe ? chunk * n_state : 0);
-      const bool axisymmetric =
+      const bool             axisymmetric =
         (dim == 2 && idealization == Idealization::axisymmetric);
-      const bool   stabilized = (parameters.stabilization ==
-                               Stabilization::pair_penalty);
-      const auto  *node       = gradient.node.data();
-      const auto  *G          = gradient.coefficient.data();
-      const auto  *u          = displacement.data();
-      auto        *f          = force.data();
-      double       energy     = 0;
+      const bool stabilized =
+        (parameters.stabilization == Stabilization::pair_penalty);
+      const auto *node   = gradient.node.data();
+      const auto *G      = gradient.coefficient.data();
+      const auto *u      = displacement.data();
+      auto       *f      = force.data();
+      double      energy = 0;
 
       for (unsigned int c0 = begin; c0 < end; c0 += chunk)
         {
@@ -572,10 +572,10 @@ namespace Spall
 
           // Material update of the chunk.
           Material::PointBatch batch;
-          batch.n     = nc;
-          batch.F     = Fc;
-          batch.F_old = F.data() + c0;
-          batch.dt    = dt;
+          batch.n                     = nc;
+          batch.F                     = Fc;
+          batch.F_old                 = F.data() + c0;
+          batch.dt                    = dt;
           batch.characteristic_length = cloud.spacing.data() + c0;
           batch.P                     = Pc;
           if (probe)
@@ -611,10 +611,9 @@ namespace Spall
                     const unsigned int J = node[k];
                     if (J == I)
                       continue;
-                    const dealii::Tensor<1, dim> X_IJ =
-                      cloud.position[J] - XI;
-                    const double           c = c_I / X_IJ.norm_square();
-                    dealii::Tensor<1, dim> e = u[J] - u[I] - H * X_IJ;
+                    const dealii::Tensor<1, dim> X_IJ = cloud.position[J] - XI;
+                    const double                 c = c_I / X_IJ.norm_square();
+                    dealii::Tensor<1, dim>       e = u[J] - u[I] - H * X_IJ;
                     energy += 0.5 * c * e.norm_square();
                     e *= c;
                     f[J] -= e;
@@ -711,8 +710,7 @@ namespace Spall
       // Reduce in block order, so the sum does not depend on scheduling.
       tbb::parallel_for(tbb::blocked_range<unsigned int>(0, n, 4096),
                         [&](const tbb::blocked_range<unsigned int> &range) {
-                          for (unsigned int j = range.begin();
-                               j < range.end();
+                          for (unsigned int j = range.begin(); j < range.end();
                                ++j)
                             {
                               dealii::Tensor<1, dim> sum;
@@ -793,10 +791,9 @@ namespace Spall
     {
       double c = 0;
       for (unsigned int i = 0; i < n_particles(); ++i)
-        c = std::max(c,
-                     material.wave_speed(F[i],
-                                         state.data() +
-                                           std::size_t(i) * n_state));
+        c = std::max(
+          c,
+          material.wave_speed(F[i], state.data() + std::size_t(i) * n_state));
       return c;
     }
 
@@ -822,7 +819,8 @@ namespace Spall
           search.find_covering_nodes(p, neighbors);
           try
             {
-              mls.compute(p, neighbors, cloud.position, radius, values, nullptr);
+              mls.compute(
+                p, neighbors, cloud.position, radius, values, nullptr);
             }
           catch (const SingularMomentMatrix &e)
             {
@@ -852,8 +850,7 @@ namespace Spall
     {
       Vector result(n_particles());
       for (unsigned int i = 0; i < n_particles(); ++i)
-        for (unsigned int k = gradient.start[i]; k < gradient.start[i + 1];
-             ++k)
+        for (unsigned int k = gradient.start[i]; k < gradient.start[i + 1]; ++k)
           result[i] += value[k] * displacement[gradient.node[k]];
       return result;
     }
@@ -866,8 +863,7 @@ namespace Spall
     {
       Vector result(n_particles());
       for (unsigned int i = 0; i < n_particles(); ++i)
-        for (unsigned int k = gradient.start[i]; k < gradient.start[i + 1];
-             ++k)
+        for (unsigned int k = gradient.start[i]; k < gradient.start[i + 1]; ++k)
           result[i] += value[k] * velocity[gradient.node[k]];
       return result;
     }

@@ -74,8 +74,7 @@ namespace Spall
         test_mode        = prm.get_bool("Test mode");
         probe_points.clear();
         for (const std::string &p :
-             dealii::Utilities::split_string_list(prm.get("Probe points"),
-                                                  ';'))
+             dealii::Utilities::split_string_list(prm.get("Probe points"), ';'))
           {
             if (p.empty())
               continue;

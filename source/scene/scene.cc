@@ -493,7 +493,7 @@ namespace Spall
           throw InputError("",
                            "--set '" + o +
                              "': expected \"Subsection/Entry=value\"");
-        const std::vector<std::string> path = split_path(o.substr(0, eq));
+        const std::vector<std::string> path  = split_path(o.substr(0, eq));
         const std::string              value = trim(o.substr(eq + 1));
         unsigned int                   depth = 0;
         try
@@ -582,7 +582,8 @@ namespace Spall
   const std::string &
   Scene::default_scene_text()
   {
-    static const std::string text = R"(# The default scene of Spall: a 3D concrete bar (linear elastic, the elastic
+    static const std::string text =
+      R"(# The default scene of Spall: a 3D concrete bar (linear elastic, the elastic
 # constants of the 48 MPa Hanchak concrete) struck at one end by a smooth
 # velocity pulse of 1 m/s. A compressive wave runs along the bar; the lateral
 # faces are symmetry planes, so the pulse travels at the p-wave speed.

@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <iostream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -162,20 +162,20 @@ namespace Spall
 
       template <int dim>
       std::unique_ptr<dealii::FunctionParser<dim>>
-      make_function(const std::string  &expression,
-                    const std::string  &constants,
-                    const unsigned int  n_components,
-                    const bool          time_dependent,
-                    const std::string  &entry,
-                    const std::string  &constants_entry)
+      make_function(const std::string &expression,
+                    const std::string &constants,
+                    const unsigned int n_components,
+                    const bool         time_dependent,
+                    const std::string &entry,
+                    const std::string &constants_entry)
       {
         const std::string variables =
           dealii::FunctionParser<dim>::default_variable_names() +
           (time_dependent ? ",t" : "");
         auto function =
           std::make_unique<dealii::FunctionParser<dim>>(n_components);
-        const auto parts = dealii::Utilities::split_string_list(expression,
-                                                                ';');
+        const auto parts =
+          dealii::Utilities::split_string_list(expression, ';');
         if (parts.size() != n_components)
           throw InputError(entry,
                            "expected " + std::to_string(n_components) +
@@ -238,9 +238,8 @@ namespace Spall
 
 
     void
-    BoundaryConditionParameters::parse_parameters(
-      dealii::ParameterHandler &prm,
-      const unsigned int        dim)
+    BoundaryConditionParameters::parse_parameters(dealii::ParameterHandler &prm,
+                                                  const unsigned int        dim)
     {
       prm.enter_subsection("Boundary conditions");
       {
@@ -264,8 +263,8 @@ namespace Spall
             if (d >= dim)
               throw InputError(
                 "Boundary conditions/Prescribed velocity/Components",
-                "component " + c + " does not exist in " +
-                  std::to_string(dim) + "D");
+                "component " + c + " does not exist in " + std::to_string(dim) +
+                  "D");
             velocity_components[d] = true;
           }
         prm.leave_subsection();
@@ -282,7 +281,7 @@ namespace Spall
       prm.leave_subsection();
 
       // An id may carry one kind of condition only.
-      std::map<unsigned int, std::string> kind;
+      std::map<unsigned int, std::string>                              kind;
       const std::pair<const std::vector<unsigned int> *, const char *> lists[] =
         {{&fixed, "Fixed boundaries"},
          {&symmetry, "Symmetry boundaries"},
@@ -334,8 +333,7 @@ namespace Spall
                            "Initial conditions/Function constants");
 
       const auto &cloud = subdomain.particles();
-      auto        in    = [](const std::vector<unsigned int> &v,
-                     const unsigned int               id) {
+      auto in = [](const std::vector<unsigned int> &v, const unsigned int id) {
         return std::find(v.begin(), v.end(), id) != v.end();
       };
 
@@ -347,9 +345,9 @@ namespace Spall
         dealii::Point<dim>     centre;
         dealii::Tensor<1, dim> normal;
       };
-      std::vector<Face>              faces;
-      std::set<unsigned int>         present;
-      std::vector<dealii::Point<dim>> load_points;
+      std::vector<Face>                   faces;
+      std::set<unsigned int>              present;
+      std::vector<dealii::Point<dim>>     load_points;
       std::vector<dealii::Tensor<1, dim>> load_weights;
       for (unsigned int i = 0; i < cloud.n_particles(); ++i)
         {
@@ -382,8 +380,8 @@ namespace Spall
                           if (idealization == Idealization::axisymmetric)
                             scale = 2 * M_PI * cloud.face_point[k][0];
                           load_points.push_back(cloud.face_point[k]);
-                          load_weights.push_back(
-                            scale * cloud.face_weighted_normal[k]);
+                          load_weights.push_back(scale *
+                                                 cloud.face_weighted_normal[k]);
                         }
                     }
                   face.centre /= w;
@@ -472,8 +470,8 @@ namespace Spall
       // Unit pressure load: f_J = -sum_q N_J(x_q) n_q w_q.
       if (has_pressure())
         {
-          const EFG::CSRRows<double> load = subdomain.shape_values_at(
-            load_points);
+          const EFG::CSRRows<double> load =
+            subdomain.shape_values_at(load_points);
           std::map<index_type, dealii::Tensor<1, dim>> sum;
           for (unsigned int r = 0; r < load_points.size(); ++r)
             for (unsigned int k = load.start[r]; k < load.start[r + 1]; ++k)
@@ -487,7 +485,7 @@ namespace Spall
     template <int dim>
     void
     BoundaryConditions<dim>::add_pressure_load(
-      const double                          t,
+      const double                         t,
       std::vector<dealii::Tensor<1, dim>> &force) const
     {
       if (!pressure_function)

@@ -17,6 +17,8 @@
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -44,8 +46,8 @@ namespace Spall
                         [&](const tbb::blocked_range<unsigned int> &r) {
                           for (unsigned int c = r.begin(); c < r.end(); ++c)
                             {
-                              double       s   = 0;
-                              const auto   end = std::min(n, (c + 1) * chunk);
+                              double     s   = 0;
+                              const auto end = std::min(n, (c + 1) * chunk);
                               for (unsigned int i = c * chunk; i < end; ++i)
                                 s += fn(i);
                               partial[c] = s;
@@ -86,50 +88,45 @@ namespace Spall
       Run(const Scene &scene, std::ostream &out);
 
       /** Build the model; throws InputError. */
-      void
-      setup();
+      void setup();
 
       /** The time loop, writing output. */
-      RunResult
-      run();
+      RunResult run();
 
     private:
       using Vector = std::vector<dealii::Tensor<1, dim>>;
 
-      void
-      write_particles(const double t, const unsigned int step);
-      void
-      write_summary(const std::string &status, const std::string &message);
-      std::vector<double>
-      probe_row(const double t) const;
+      void write_particles(const double t, const unsigned int step);
+      void write_summary(const std::string &status, const std::string &message);
+      std::vector<double> probe_row(const double t) const;
 
       const Scene  &scene;
       std::ostream &out;
 
-      Idealization                         idealization;
-      Effects                              effects;
-      Time::Parameters                     time_parameters;
-      Output::Parameters                   output_parameters;
-      EFG::GeometryParameters              geometry;
-      EFG::Parameters                      efg_parameters;
-      Time::BoundaryConditionParameters    bc_parameters;
-      std::unique_ptr<Material::Interface> material;
-      std::string                          material_name;
-      std::unique_ptr<EFG::Subdomain<dim>> subdomain;
+      Idealization                                   idealization;
+      Effects                                        effects;
+      Time::Parameters                               time_parameters;
+      Output::Parameters                             output_parameters;
+      EFG::GeometryParameters                        geometry;
+      EFG::Parameters                                efg_parameters;
+      Time::BoundaryConditionParameters              bc_parameters;
+      std::unique_ptr<Material::Interface>           material;
+      std::string                                    material_name;
+      std::unique_ptr<EFG::Subdomain<dim>>           subdomain;
       std::unique_ptr<Time::BoundaryConditions<dim>> boundary_conditions;
 
-      dealii::TimerOutput timer;
+      dealii::TimerOutput                   timer;
       std::chrono::steady_clock::time_point start_time;
 
       double dt = 0, dt_stable = 0, lambda_max = 0;
 
       // State of the loop, kept for the summary.
-      std::string      directory;
+      std::string       directory;
       Output::PVDRecord pvd;
-      unsigned int     n_outputs = 0;
-      unsigned int     step      = 0;
-      double           t         = 0;
-      double kinetic = 0, internal_work = 0, stabilization = 0,
+      unsigned int      n_outputs = 0;
+      unsigned int      step      = 0;
+      double            t         = 0;
+      double            kinetic = 0, internal_work = 0, stabilization = 0,
              external_work = 0, damping_work = 0, initial_energy = 0;
       double energy_error = 0, max_energy_error = 0;
 
@@ -143,9 +140,7 @@ namespace Spall
     Run<dim>::Run(const Scene &scene, std::ostream &out)
       : scene(scene)
       , out(out)
-      , timer(out,
-              dealii::TimerOutput::never,
-              dealii::TimerOutput::wall_times)
+      , timer(out, dealii::TimerOutput::never, dealii::TimerOutput::wall_times)
       , start_time(std::chrono::steady_clock::now())
     {}
 
@@ -156,20 +151,18 @@ namespace Spall
     Run<dim>::setup()
     {
       dealii::ParameterHandler &prm = scene.prm;
-      idealization =
-        (dim == 3 ? Idealization::three_dimensional :
-         prm.get("Two-dimensional model") == "axisymmetric" ?
-                    Idealization::axisymmetric :
-                    Idealization::plane_strain);
+      idealization = (dim == 3 ? Idealization::three_dimensional
+                      : prm.get("Two-dimensional model") == "axisymmetric"
+                        ? Idealization::axisymmetric
+                        : Idealization::plane_strain);
       const std::string scene_directory =
-        scene.name() == "<default scene>" ?
-          std::string() :
-          std::filesystem::path(scene.name()).parent_path().string();
+        scene.name() == "<default scene>"
+          ? std::string()
+          : std::filesystem::path(scene.name()).parent_path().string();
 
       effects.parse_parameters(prm);
-      for (const char *name : {EffectName::contact,
-                               EffectName::friction,
-                               EffectName::cracking})
+      for (const char *name :
+           {EffectName::contact, EffectName::friction, EffectName::cracking})
         if (effects.is_on(name))
           {
             std::string entry = name;
@@ -209,7 +202,8 @@ namespace Spall
           << "  " << effects.banner() << "\n";
 
       {
-        dealii::TimerOutput::Scope scope(timer, "particles and shape functions");
+        dealii::TimerOutput::Scope scope(timer,
+                                         "particles and shape functions");
         subdomain = std::make_unique<EFG::Subdomain<dim>>(
           efg_parameters,
           idealization,
@@ -228,10 +222,10 @@ namespace Spall
         boundary_conditions->apply_initial_velocity(*subdomain);
       }
       out << "  particles: " << subdomain->particles().description << "; "
-          << subdomain->n_particles() << " particles, "
-          << std::setprecision(3) << subdomain->mean_neighbors()
-          << " neighbours per particle, volume " << subdomain->total_volume()
-          << " m^3, " << boundary_conditions->constraints().n_constraints()
+          << subdomain->n_particles() << " particles, " << std::setprecision(3)
+          << subdomain->mean_neighbors() << " neighbours per particle, volume "
+          << subdomain->total_volume() << " m^3, "
+          << boundary_conditions->constraints().n_constraints()
           << " velocity constraints\n";
 
       {
@@ -240,9 +234,10 @@ namespace Spall
           time_parameters.eigenvalue_iterations);
       }
       if (!(lambda_max > 0) || !std::isfinite(lambda_max))
-        throw InputError("", "could not estimate the stable time step "
-                             "(largest eigenvalue " +
-                               std::to_string(lambda_max) + ")");
+        throw InputError("",
+                         "could not estimate the stable time step "
+                         "(largest eigenvalue " +
+                           std::to_string(lambda_max) + ")");
       const double omega = std::sqrt(lambda_max);
       const double xi    = time_parameters.mass_damping / (2 * omega);
       dt_stable          = 2 / omega * (std::sqrt(1 + xi * xi) - xi);
@@ -281,8 +276,8 @@ namespace Spall
       const unsigned int         n = subdomain->n_particles();
       const Vector               u = subdomain->physical_displacement();
       const Vector               v = subdomain->physical_velocity();
-      std::vector<double>        disp(3 * n, 0.0), vel(3 * n, 0.0),
-        stress(9 * n), pressure(n);
+      std::vector<double> disp(3 * n, 0.0), vel(3 * n, 0.0), stress(9 * n),
+        pressure(n);
       for (unsigned int i = 0; i < n; ++i)
         {
           for (unsigned int d = 0; d < dim; ++d)
@@ -304,8 +299,8 @@ namespace Spall
         {"stress", 9, stress.data()},
         {"pressure", 1, pressure.data()},
         {"volume", 1, subdomain->volume().data()}};
-      const auto         names   = material->state_variable_names();
-      const unsigned int n_state = names.size();
+      const auto                       names = material->state_variable_names();
+      const unsigned int               n_state = names.size();
       std::vector<std::vector<double>> state(n_state, std::vector<double>(n));
       for (unsigned int s = 0; s < n_state; ++s)
         {
@@ -412,6 +407,10 @@ namespace Spall
                             std::chrono::steady_clock::now() - start_time)
                             .count();
       summary.set("wall_time", wall);
+      struct rusage usage;
+      getrusage(RUSAGE_SELF, &usage);
+      summary.set("peak_memory_bytes",
+                  static_cast<double>(usage.ru_maxrss) * 1024.0);
       Output::JsonObject timers;
       for (const auto &entry :
            timer.get_summary_data(dealii::TimerOutput::total_wall_time))
@@ -431,9 +430,9 @@ namespace Spall
       std::filesystem::create_directories(directory);
       {
         const std::string copy =
-          scene.name() == "<default scene>" ?
-            "default-scene.prm" :
-            std::filesystem::path(scene.name()).filename().string();
+          scene.name() == "<default scene>"
+            ? "default-scene.prm"
+            : std::filesystem::path(scene.name()).filename().string();
         std::ofstream(directory + "/" + copy) << scene.text();
         if (!scene.overrides().empty())
           {
@@ -456,16 +455,14 @@ namespace Spall
         {"max_velocity", "m/s", false},
         {"max_displacement", "m", false}};
       for (unsigned int d = 0; d < dim; ++d)
-        columns.push_back({std::string("momentum_") + char('x' + d),
-                           "kg m/s",
-                           false});
-      Output::StatisticsFile statistics(directory + "/statistics.csv",
-                                        columns);
+        columns.push_back(
+          {std::string("momentum_") + char('x' + d), "kg m/s", false});
+      Output::StatisticsFile statistics(directory + "/statistics.csv", columns);
 
       std::unique_ptr<Output::StatisticsFile> probes;
       if (!output_parameters.probe_points.empty())
         {
-          std::vector<dealii::Point<dim>> points;
+          std::vector<dealii::Point<dim>>             points;
           std::vector<Output::StatisticsFile::Column> probe_columns = {
             {"time", "s", false}};
           for (unsigned int p = 0; p < output_parameters.probe_points.size();
@@ -478,15 +475,16 @@ namespace Spall
               const std::string prefix = "p" + std::to_string(p) + "_";
               for (const char *q : {"u", "v"})
                 for (unsigned int d = 0; d < dim; ++d)
-                  probe_columns.push_back(
-                    {prefix + q + char('x' + d), q[0] == 'u' ? "m" : "m/s",
-                     false});
+                  probe_columns.push_back({prefix + q + char('x' + d),
+                                           q[0] == 'u' ? "m" : "m/s",
+                                           false});
               for (const char *s : {"sxx", "syy", "szz", "sxy", "syz", "sxz"})
                 probe_columns.push_back({prefix + s, "Pa", false});
             }
           probe_shape = subdomain->shape_values_at(points);
-          probes      = std::make_unique<Output::StatisticsFile>(
-            directory + "/probes.csv", probe_columns);
+          probes =
+            std::make_unique<Output::StatisticsFile>(directory + "/probes.csv",
+                                                     probe_columns);
         }
 
       const auto &m = subdomain->mass();
@@ -522,8 +520,9 @@ namespace Spall
             a[i] += f_ext[i];
           a[i] /= m[i];
         }
-      kinetic = deterministic_sum(
-        n, [&](const unsigned int i) { return 0.5 * m[i] * v[i].norm_square(); });
+      kinetic        = deterministic_sum(n, [&](const unsigned int i) {
+        return 0.5 * m[i] * v[i].norm_square();
+      });
       initial_energy = kinetic;
 
       // Statistics of time t; v holds the integer-step velocity only in the
@@ -549,25 +548,26 @@ namespace Spall
                                    vmax,
                                    umax};
         for (unsigned int d = 0; d < dim; ++d)
-          row.push_back(deterministic_sum(
-            n, [&](const unsigned int i) { return m[i] * v[i][d]; }));
+          row.push_back(deterministic_sum(n, [&](const unsigned int i) {
+            return m[i] * v[i][d];
+          }));
         statistics.add_row(row);
         if (probes)
           probes->add_row(probe_row(t));
       };
 
-      double next_output = 0;
+      double                            next_output = 0;
       std::unique_ptr<Output::Progress> progress;
       if (!output_parameters.test_mode)
-        progress = std::make_unique<Output::Progress>(time_parameters.end_time,
-                                                      out);
+        progress =
+          std::make_unique<Output::Progress>(time_parameters.end_time, out);
 
-      const double c       = time_parameters.mass_damping;
-      const double bound   = time_parameters.energy_error_bound;
-      const double t_end   = time_parameters.end_time;
-      double       h_prev  = 0;
-      std::string  status  = "completed", message;
-      Vector       dv(n);
+      const double            c      = time_parameters.mass_damping;
+      const double            bound  = time_parameters.energy_error_bound;
+      const double            t_end  = time_parameters.end_time;
+      double                  h_prev = 0;
+      std::string             status = "completed", message;
+      Vector                  dv(n);
       std::vector<index_type> constrained;
       double                  pending_reaction_work = 0;
       double                  pending_damping_work  = 0;
@@ -581,8 +581,8 @@ namespace Spall
       bool final_level = false;
       while (true)
         {
-          final_level = !(t < t_end * (1 - 1e-12)) ||
-                        step >= time_parameters.max_steps;
+          final_level =
+            !(t < t_end * (1 - 1e-12)) || step >= time_parameters.max_steps;
           const double h     = final_level ? 0.0 : std::min(dt, t_end - t);
           const double h_avg = 0.5 * (h_prev + h);
 
@@ -601,8 +601,10 @@ namespace Spall
           }
           {
             dealii::TimerOutput::Scope scope(timer, "velocity constraints");
-            boundary_conditions->constraints().apply(
-              v, t + 0.5 * h, dv, constrained);
+            boundary_conditions->constraints().apply(v,
+                                                     t + 0.5 * h,
+                                                     dv,
+                                                     constrained);
           }
 
           // Energies of t^n. v^n = v^{n-1/2} + w (v^{n+1/2} - v^{n-1/2})
@@ -612,8 +614,8 @@ namespace Spall
           // sparsely below.
           {
             dealii::TimerOutput::Scope scope(timer, "time integration");
-            const double w = step_to > 0 ? 0.5 * h_prev / step_to : 1.0;
-            auto         previous = [&](const unsigned int           i,
+            const double w        = step_to > 0 ? 0.5 * h_prev / step_to : 1.0;
+            auto         previous = [&](const unsigned int            i,
                                 const dealii::Tensor<1, dim> &correction) {
               return ((v[i] - correction) / d2 - step_to * a[i]) / d1;
             };
@@ -630,7 +632,7 @@ namespace Spall
             // Damping force of t^n: -c m (v^{n-1/2} + v_trial^{n+1/2}) / 2,
             // as the damped update applies it; its work over
             // (du^{n-1/2} + du^{n+1/2}) / 2, split like the reaction's.
-            auto damping = [&](const unsigned int           i,
+            auto damping = [&](const unsigned int            i,
                                const dealii::Tensor<1, dim> &vm,
                                const dealii::Tensor<1, dim> &v_trial,
                                double                       &later) {
@@ -651,7 +653,10 @@ namespace Spall
                   {
                     double later_exact = 0, later_approx = 0;
                     damping_work +=
-                      damping(i, previous(i, dv[i]), v[i] - dv[i], later_exact) -
+                      damping(i,
+                              previous(i, dv[i]),
+                              v[i] - dv[i],
+                              later_exact) -
                       damping(i, previous(i, {}), v[i], later_approx);
                     pending_damping_work += later_exact - later_approx;
                   }
@@ -660,10 +665,9 @@ namespace Spall
               {
                 const dealii::Tensor<1, dim> vm_approx = previous(i, {});
                 const dealii::Tensor<1, dim> vm_exact  = previous(i, dv[i]);
-                kinetic +=
-                  0.5 * m[i] *
-                  ((vm_exact + w * (v[i] - vm_exact)).norm_square() -
-                   (vm_approx + w * (v[i] - vm_approx)).norm_square());
+                kinetic += 0.5 * m[i] *
+                           ((vm_exact + w * (v[i] - vm_exact)).norm_square() -
+                            (vm_approx + w * (v[i] - vm_approx)).norm_square());
                 // Reaction r^n = M dv / step_to, its work over
                 // (du^{n-1/2} + du^{n+1/2}) / 2, split between t^n and
                 // t^{n+1}.
@@ -683,8 +687,8 @@ namespace Spall
                                          std::abs(internal_work),
                                          std::abs(external_work),
                                          initial_energy});
-          energy_error     = scale > 0 ? std::abs(total) / scale : 0.0;
-          max_energy_error = std::max(max_energy_error, energy_error);
+          energy_error       = scale > 0 ? std::abs(total) / scale : 0.0;
+          max_energy_error   = std::max(max_energy_error, energy_error);
           if (!std::isfinite(kinetic) || !std::isfinite(internal_work))
             {
               for (unsigned int i = 0; i < n && message.empty(); ++i)
@@ -695,9 +699,9 @@ namespace Spall
                       std::ostringstream s;
                       const auto        &X = subdomain->particles().position[i];
                       s << "non-finite "
-                        << (!std::isfinite(f_int[i][d]) ? "internal force" :
-                            !std::isfinite(u[i][d])     ? "displacement" :
-                                                          "velocity")
+                        << (!std::isfinite(f_int[i][d]) ? "internal force"
+                            : !std::isfinite(u[i][d])   ? "displacement"
+                                                        : "velocity")
                         << " component " << d << " at particle " << i
                         << " (reference position";
                       for (unsigned int e = 0; e < dim; ++e)
@@ -714,10 +718,10 @@ namespace Spall
             {
               std::ostringstream s;
               s << "energy balance error " << energy_error
-                << " exceeds Time/Energy error bound = " << bound
-                << " at time " << t << " s (step " << step << "): kinetic "
-                << kinetic << " J, internal " << internal_work
-                << " J, external " << external_work
+                << " exceeds Time/Energy error bound = " << bound << " at time "
+                << t << " s (step " << step << "): kinetic " << kinetic
+                << " J, internal " << internal_work << " J, external "
+                << external_work
                 << " J. The time step may be too large or the model "
                    "unstable.";
               message = s.str();

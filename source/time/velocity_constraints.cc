@@ -16,7 +16,7 @@ namespace Spall
     struct VelocityConstraints<dim>::Factorization
     {
       /** Rows of this component, in the order of the system. */
-      std::vector<unsigned int>                           rows;
+      std::vector<unsigned int>                          rows;
       Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
     };
 
@@ -30,9 +30,8 @@ namespace Spall
     VelocityConstraints<dim>::VelocityConstraints(
       VelocityConstraints &&) noexcept = default;
     template <int dim>
-    VelocityConstraints<dim> &
-    VelocityConstraints<dim>::operator=(VelocityConstraints &&) noexcept =
-      default;
+    VelocityConstraints<dim> &VelocityConstraints<dim>::operator=(
+      VelocityConstraints &&) noexcept = default;
 
 
 
@@ -99,7 +98,7 @@ namespace Spall
           // definite; it changes the correction only in those dependent
           // directions, where consistent targets are met anyway, and
           // elsewhere by a relative 1e-10.
-          Eigen::SparseMatrix<double> A = C * C.transpose();
+          Eigen::SparseMatrix<double> A             = C * C.transpose();
           double                      mean_diagonal = 0;
           for (unsigned int i = 0; i < m; ++i)
             mean_diagonal += A.coeff(i, i) / m;
@@ -126,7 +125,7 @@ namespace Spall
     void
     VelocityConstraints<dim>::apply(
       std::vector<dealii::Tensor<1, dim>> &velocity,
-      const double                          t,
+      const double                         t,
       std::vector<dealii::Tensor<1, dim>> &correction,
       std::vector<index_type>             &touched) const
     {
@@ -158,9 +157,9 @@ namespace Spall
               const Row &row = rows[f->rows[i]];
               for (std::size_t k = 0; k < row.node.size(); ++k)
                 {
-                  const index_type J  = row.node[k];
-                  const double     dv = -inverse_mass[J] * row.coefficient[k] *
-                                    lambda[i];
+                  const index_type J = row.node[k];
+                  const double     dv =
+                    -inverse_mass[J] * row.coefficient[k] * lambda[i];
                   velocity[J][c] += dv;
                   correction[J][c] += dv;
                 }

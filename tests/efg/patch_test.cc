@@ -97,11 +97,11 @@ namespace
   patch_test(Spall::EFG::ParticleCloud<dim> cloud,
              const Spall::EFG::Parameters  &parameters)
   {
-    const auto material = small_strain_elastic();
+    const auto                 material = small_strain_elastic();
     Spall::EFG::Subdomain<dim> subdomain(
       parameters,
-      dim == 3 ? Spall::Idealization::three_dimensional :
-                 Spall::Idealization::plane_strain,
+      dim == 3 ? Spall::Idealization::three_dimensional
+               : Spall::Idealization::plane_strain,
       *material,
       std::move(cloud));
     subdomain.setup();
@@ -119,9 +119,9 @@ namespace
       }
 
     // Stiffness by columns: f(u) = -K u exactly for this material.
-    Eigen::MatrixXd                            K(nd, nd);
+    Eigen::MatrixXd                             K(nd, nd);
     typename Spall::EFG::Subdomain<dim>::Vector force;
-    const double                               delta = 1e-3;
+    const double                                delta = 1e-3;
     for (unsigned int j = 0; j < nd; ++j)
       {
         std::fill(subdomain.displacement.begin(),
@@ -137,16 +137,15 @@ namespace
     // centres, every component.
     const auto centres = boundary_face_centres(subdomain.particles());
     const Spall::EFG::CSRRows<double> rows = subdomain.shape_values_at(centres);
-    const unsigned int n_all = centres.size() * dim;
-    Eigen::MatrixXd    C     = Eigen::MatrixXd::Zero(n_all, nd);
-    Eigen::VectorXd    g(n_all);
+    const unsigned int                n_all = centres.size() * dim;
+    Eigen::MatrixXd                   C     = Eigen::MatrixXd::Zero(n_all, nd);
+    Eigen::VectorXd                   g(n_all);
     for (unsigned int r = 0; r < centres.size(); ++r)
       for (unsigned int c = 0; c < dim; ++c)
         {
           for (unsigned int k = rows.start[r]; k < rows.start[r + 1]; ++k)
             C(r * dim + c, rows.node[k] * dim + c) = rows.coefficient[k];
-          g[r * dim + c] =
-            a[c] + (B * dealii::Tensor<1, dim>(centres[r]))[c];
+          g[r * dim + c] = a[c] + (B * dealii::Tensor<1, dim>(centres[r]))[c];
         }
     // The constraints along the edges of a 3D box are (nearly) dependent,
     // so the saddle-point system is singular. Instead: u = u_p + Z y with
@@ -154,13 +153,13 @@ namespace
     // of C, both from a singular value decomposition with a rank cut at
     // 1e-10 of the largest singular value; then Z^T K Z y = -Z^T K u_p.
     Eigen::BDCSVD<Eigen::MatrixXd> svd(C,
-                                      Eigen::ComputeFullU |
-                                        Eigen::ComputeFullV);
+                                       Eigen::ComputeFullU |
+                                         Eigen::ComputeFullV);
     svd.setThreshold(1e-10);
     const unsigned int    rank = svd.rank();
     const Eigen::MatrixXd Z    = svd.matrixV().rightCols(nd - rank);
     EXPECT_GT(nd - rank, 0u) << "the patch must have interior unknowns";
-    const Eigen::VectorXd u_p = svd.solve(g);
+    const Eigen::VectorXd u_p      = svd.solve(g);
     const Eigen::MatrixXd K_scaled = K / K.cwiseAbs().maxCoeff();
     const Eigen::MatrixXd KZ       = K_scaled * Z;
     const Eigen::VectorXd y =
@@ -179,8 +178,7 @@ namespace
         for (unsigned int i = 0; i < dim; ++i)
           for (unsigned int j = 0; j < dim; ++j)
             error = std::max(error,
-                             std::abs(F[i][j] - (i == j) - B[i][j]) /
-                               B.norm());
+                             std::abs(F[i][j] - (i == j) - B[i][j]) / B.norm());
       }
     return error;
   }
@@ -213,12 +211,12 @@ TEST(PatchTest, Lattice2D)
 {
   for (const auto &p : variants())
     {
-      const double e = patch_test<2>(
-        Spall::EFG::particles_in_box<2>(dealii::Point<2>(0, 0),
-                                        dealii::Point<2>(1, 0.8),
-                                        {{10, 8}},
-                                        1),
-        p);
+      const double e =
+        patch_test<2>(Spall::EFG::particles_in_box<2>(dealii::Point<2>(0, 0),
+                                                      dealii::Point<2>(1, 0.8),
+                                                      {{10, 8}},
+                                                      1),
+                      p);
       std::cout << "2D lattice: max |grad u - B| / |B| = " << e << "\n";
       EXPECT_LT(e, 1e-8);
     }
@@ -254,13 +252,13 @@ TEST(PatchTest, UnstructuredMeshes)
   for (auto p : variants())
     {
       p.dilation      = 2.5;
-      const double e2 = patch_test<2>(
-        Spall::EFG::particles_from_mesh<2>(data + "clockwise_tri.geo",
-                                           triangles),
-        p);
-      const double e3 = patch_test<3>(
-        Spall::EFG::particles_from_mesh<3>(data + "box_tet.geo", tetrahedra),
-        p);
+      const double e2 = patch_test<2>(Spall::EFG::particles_from_mesh<2>(
+                                        data + "clockwise_tri.geo", triangles),
+                                      p);
+      const double e3 =
+        patch_test<3>(Spall::EFG::particles_from_mesh<3>(data + "box_tet.geo",
+                                                         tetrahedra),
+                      p);
       std::cout << "triangles: " << e2 << ", tetrahedra: " << e3 << "\n";
       EXPECT_LT(e2, 1e-8);
       EXPECT_LT(e3, 1e-8);

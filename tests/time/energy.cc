@@ -49,9 +49,9 @@ TEST(Energy, FreeVibrationConservesEnergy)
   double       ratio = 0;
   for (unsigned int k = 0; k < s.at("time").size(); ++k)
     if (s.at("internal_energy")[k] > 0.1 * E0)
-      ratio = std::max(ratio,
-                       s.at("stabilization_energy")[k] /
-                         s.at("internal_energy")[k]);
+      ratio =
+        std::max(ratio,
+                 s.at("stabilization_energy")[k] / s.at("internal_energy")[k]);
   std::cout << "max stabilisation / internal energy: " << ratio << "\n";
   EXPECT_GT(ratio, 0); // the stabilisation is on and acts
   EXPECT_LT(ratio, 0.01);
@@ -91,13 +91,13 @@ TEST(Energy, HourglassPatternDoesNotGrow)
 {
   for (const std::string stabilization : {"pair penalty", "none"})
     {
-      const auto   s        = hourglass(stabilization);
-      const double t_end    = s.at("time").back();
-      const double ke0      = s.at("kinetic_energy").front();
-      const double ke_max   = column_max(s.at("kinetic_energy"));
-      const double u_max    = column_max(s.at("max_displacement"));
-      const double v0       = s.at("max_velocity").front();
-      const double drift    = v0 * t_end; // a zero-energy mode's drift
+      const auto   s      = hourglass(stabilization);
+      const double t_end  = s.at("time").back();
+      const double ke0    = s.at("kinetic_energy").front();
+      const double ke_max = column_max(s.at("kinetic_energy"));
+      const double u_max  = column_max(s.at("max_displacement"));
+      const double v0     = s.at("max_velocity").front();
+      const double drift  = v0 * t_end; // a zero-energy mode's drift
       std::cout << stabilization << ": max kinetic / initial " << ke_max / ke0
                 << ", max nodal displacement " << u_max
                 << " m, free drift would be " << drift << " m\n";
@@ -116,9 +116,9 @@ TEST(Energy, IndependentOfThreadCount)
   std::vector<double> energies;
   for (const int threads : {1, 2})
     {
-      tbb::global_control control(
-        tbb::global_control::max_allowed_parallelism, threads);
-      const std::string dir =
+      tbb::global_control control(tbb::global_control::max_allowed_parallelism,
+                                  threads);
+      const std::string   dir =
         SpallTest::run_scene(scene,
                              "threads-" + std::to_string(threads),
                              {"Time/End time=0.003"});

@@ -11,22 +11,22 @@
 TEST(Axisymmetric, LameCylinder)
 {
   Spall::RunResult  result;
-  const std::string dir = SpallTest::run_scene(
-    "lame-cylinder-axisymmetric.prm", "lame", {}, &result);
+  const std::string dir =
+    SpallTest::run_scene("lame-cylinder-axisymmetric.prm", "lame", {}, &result);
   ASSERT_EQ(result.status, "completed") << result.message;
   const auto probes = SpallTest::read_csv(dir + "/probes.csv");
 
   const double a = 0.1, b = 0.2, p = 10e6, E = 35.7e9, nu = 0.2;
-  const double k = p * a * a / (b * b - a * a);
+  const double k       = p * a * a / (b * b - a * a);
   const double radii[] = {0.1, 0.125, 0.15, 0.175, 0.2};
   for (unsigned int i = 0; i < 5; ++i)
     {
-      const double      r   = radii[i];
-      const std::string pre = "p" + std::to_string(i) + "_";
-      const double u_r = probes.at(pre + "ux").back();
-      const double s_rr = probes.at(pre + "sxx").back();
-      const double s_tt = probes.at(pre + "szz").back();
-      const double u_exact =
+      const double      r    = radii[i];
+      const std::string pre  = "p" + std::to_string(i) + "_";
+      const double      u_r  = probes.at(pre + "ux").back();
+      const double      s_rr = probes.at(pre + "sxx").back();
+      const double      s_tt = probes.at(pre + "szz").back();
+      const double      u_exact =
         k / E * ((1 + nu) * (1 - 2 * nu) * r + (1 + nu) * b * b / r);
       const double s_rr_exact = k * (1 - b * b / (r * r));
       const double s_tt_exact = k * (1 + b * b / (r * r));

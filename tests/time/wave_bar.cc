@@ -13,8 +13,7 @@
 namespace
 {
   // Material and pulse of parameter_files/wave-bar-efg*.prm.
-  const double rho = 2440, E = 35.7e9, nu = 0.2, V = 1, T = 5e-5,
-               x_probe = 0.5;
+  const double rho = 2440, E = 35.7e9, nu = 0.2, V = 1, T = 5e-5, x_probe = 0.5;
   const double c = std::sqrt(E * (1 - nu) / ((1 + nu) * (1 - 2 * nu)) / rho);
 
   struct WaveErrors
@@ -27,16 +26,17 @@ namespace
   measure(const std::string &scene, const double spacing)
   {
     Spall::RunResult  result;
-    const std::string dir = SpallTest::run_scene(
-      scene,
-      "wave-" + scene + "-" + std::to_string(spacing),
-      {"Geometry/Particle spacing=" + std::to_string(spacing)},
-      &result);
+    const std::string dir =
+      SpallTest::run_scene(scene,
+                           "wave-" + scene + "-" + std::to_string(spacing),
+                           {"Geometry/Particle spacing=" +
+                            std::to_string(spacing)},
+                           &result);
     EXPECT_EQ(result.status, "completed") << result.message;
-    const auto   probes = SpallTest::read_csv(dir + "/probes.csv");
-    const auto  &t      = probes.at("time");
-    const auto  &sxx    = probes.at("p0_sxx");
-    double       peak   = 0;
+    const auto  probes = SpallTest::read_csv(dir + "/probes.csv");
+    const auto &t      = probes.at("time");
+    const auto &sxx    = probes.at("p0_sxx");
+    double      peak   = 0;
     for (const double s : sxx)
       peak = std::max(peak, -s);
     // Time at which the compression first reaches half its peak, linearly

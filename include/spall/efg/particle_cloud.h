@@ -15,7 +15,8 @@ namespace Spall
   namespace EFG
   {
     /** Boundary id of a particle-cell face that lies inside the body. */
-    constexpr unsigned int interior_face = std::numeric_limits<unsigned int>::max();
+    constexpr unsigned int interior_face =
+      std::numeric_limits<unsigned int>::max();
 
     /**
      * The reference configuration of a set of particles as a generator

@@ -32,18 +32,16 @@ namespace Spall
       std::string         mesh_file;
       double              mesh_size = 0;
 
-      static void
-      declare_parameters(dealii::ParameterHandler &prm);
+      static void declare_parameters(dealii::ParameterHandler &prm);
 
       /**
        * Read and check the entries for a model of dimension @p dim. A
        * relative mesh file name is taken relative to @p scene_directory
        * when the file exists there, else relative to the working directory.
        */
-      void
-      parse_parameters(dealii::ParameterHandler &prm,
-                       const unsigned int        dim,
-                       const std::string        &scene_directory);
+      void parse_parameters(dealii::ParameterHandler &prm,
+                            const unsigned int        dim,
+                            const std::string        &scene_directory);
     };
 
     /**

@@ -40,14 +40,12 @@ namespace Spall
       KernelType    kernel                    = KernelType::exponential;
       double        exponential_shape         = 0.4;
       double        dilation                  = 1.6;
-      Stabilization stabilization             = Stabilization::pair_penalty;
+      Stabilization stabilization             = Stabilization::none;
       double        stabilization_coefficient = 0.002;
       unsigned int  face_quadrature_points    = 1;
 
-      static void
-      declare_parameters(dealii::ParameterHandler &prm);
-      void
-      parse_parameters(dealii::ParameterHandler &prm);
+      static void declare_parameters(dealii::ParameterHandler &prm);
+      void        parse_parameters(dealii::ParameterHandler &prm);
     };
 
     /**
@@ -95,8 +93,7 @@ namespace Spall
        * cell faces, SCNI gradients, masses. Throws InputError naming
        * "EFG/Dilation" when the supports are too small for the basis.
        */
-      void
-      setup();
+      void setup();
 
       unsigned int
       n_particles() const
@@ -105,12 +102,10 @@ namespace Spall
       }
 
       /** Average number of entries per gradient row (neighbours). */
-      double
-      mean_neighbors() const;
+      double mean_neighbors() const;
 
       /** Bytes held per particle by the subdomain's arrays. */
-      double
-      bytes_per_particle() const;
+      double bytes_per_particle() const;
 
       const ParticleCloud<dim> &
       particles() const
@@ -152,12 +147,10 @@ namespace Spall
        * power iteration with a Rayleigh quotient (it converges from below).
        * Units: 1/s^2.
        */
-      double
-      max_eigenvalue_estimate(const unsigned int iterations);
+      double max_eigenvalue_estimate(const unsigned int iterations);
 
       /** Largest current material wave speed over all particles. */
-      double
-      max_wave_speed() const;
+      double max_wave_speed() const;
 
       /**
        * Rows of shape function values at the points @p x: the physical
@@ -168,11 +161,9 @@ namespace Spall
       shape_values_at(const std::vector<dealii::Point<dim>> &x) const;
 
       /** Physical displacement at the particles. */
-      Vector
-      physical_displacement() const;
+      Vector physical_displacement() const;
       /** Physical velocity at the particles. */
-      Vector
-      physical_velocity() const;
+      Vector physical_velocity() const;
 
       /** Deformation gradient of each particle at the last force call. */
       const std::vector<Material::Tensor2> &
@@ -194,22 +185,19 @@ namespace Spall
       }
 
       /** Current position X_I + u(X_I) of each particle, padded to 3. */
-      std::vector<std::array<double, 3>>
-      current_positions() const;
+      std::vector<std::array<double, 3>> current_positions() const;
 
       /** Physical volume of the body (sum of particle volumes). */
-      double
-      total_volume() const;
+      double total_volume() const;
 
     private:
       /** Forces of the particles [begin, end) into @p force. */
-      void
-      process_block(const unsigned int begin,
-                    const unsigned int end,
-                    const double       dt,
-                    const bool         probe,
-                    Vector            &force,
-                    double            &stabilization_energy);
+      void process_block(const unsigned int begin,
+                         const unsigned int end,
+                         const double       dt,
+                         const bool         probe,
+                         Vector            &force,
+                         double            &stabilization_energy);
 
       const Parameters           parameters;
       const Idealization         idealization;

@@ -68,12 +68,10 @@ namespace Spall
        * "Material/<Model name>"; the model's static declare_parameters()
        * declared them there.
        */
-      virtual void
-      parse_parameters(dealii::ParameterHandler &prm) = 0;
+      virtual void parse_parameters(dealii::ParameterHandler &prm) = 0;
 
       /** Mass density in the reference configuration. Units: kg/m^3. */
-      virtual double
-      reference_density() const = 0;
+      virtual double reference_density() const = 0;
 
       /** Number of doubles of state per material point. */
       virtual unsigned int
@@ -95,21 +93,19 @@ namespace Spall
       {}
 
       /** Update the points of @p batch: state and stress at t_{n+1}. */
-      virtual void
-      update(const PointBatch &batch) const = 0;
+      virtual void update(const PointBatch &batch) const = 0;
 
       /**
        * Largest wave speed of the point in its current state (for the stable
        * time step). Units: m/s.
        */
-      virtual double
-      wave_speed(const Tensor2 &F, const double *state) const = 0;
+      virtual double wave_speed(const Tensor2 &F,
+                                const double  *state) const = 0;
 
       /**
        * Largest wave speed of the undeformed virgin material. Units: m/s.
        */
-      double
-      reference_wave_speed() const;
+      double reference_wave_speed() const;
 
       /**
        * Names of the effects of subsection "Effects" that this model can
@@ -132,19 +128,17 @@ namespace Spall
      * the current subsection, @p create makes one. Used through
      * SPALL_REGISTER_MATERIAL_MODEL.
      */
-    void
-    register_material_model(
-      const std::string                                         &name,
-      const std::string                                         &description,
-      const std::function<void(dealii::ParameterHandler &)>     &declare,
-      const std::function<std::unique_ptr<Interface>()>         &create);
+    void register_material_model(
+      const std::string                                     &name,
+      const std::string                                     &description,
+      const std::function<void(dealii::ParameterHandler &)> &declare,
+      const std::function<std::unique_ptr<Interface>()>     &create);
 
     /**
      * Declare subsection "Material" with "Model name" (the registry's names
      * listed in its help) and one subsection per registered model.
      */
-    void
-    declare_parameters(dealii::ParameterHandler &prm);
+    void declare_parameters(dealii::ParameterHandler &prm);
 
     /**
      * Create the model named in subsection "Material", check that it
@@ -157,8 +151,7 @@ namespace Spall
                           const Effects            &effects);
 
     /** Names of all registered models. */
-    std::vector<std::string>
-    registered_model_names();
+    std::vector<std::string> registered_model_names();
   } // namespace Material
 } // namespace Spall
 
@@ -166,20 +159,22 @@ namespace Spall
  * Register material model @p classname under @p name (a string) with help
  * text @p description, at load time of the library.
  */
-#define SPALL_REGISTER_MATERIAL_MODEL(classname, name, description)        \
-  namespace                                                                \
-  {                                                                        \
-    const bool classname##_registered = [] {                               \
-      ::Spall::Material::register_material_model(                          \
-        name,                                                              \
-        description,                                                       \
-        [](dealii::ParameterHandler &prm) {                                \
-          classname::declare_parameters(prm);                              \
-        },                                                                 \
-        [] { return std::unique_ptr<::Spall::Material::Interface>(         \
-               new classname()); });                                       \
-      return true;                                                         \
-    }();                                                                   \
+#define SPALL_REGISTER_MATERIAL_MODEL(classname, name, description) \
+  namespace                                                         \
+  {                                                                 \
+    const bool classname##_registered = [] {                        \
+      ::Spall::Material::register_material_model(                   \
+        name,                                                       \
+        description,                                                \
+        [](dealii::ParameterHandler &prm) {                         \
+          classname::declare_parameters(prm);                       \
+        },                                                          \
+        [] {                                                        \
+          return std::unique_ptr<::Spall::Material::Interface>(     \
+            new classname());                                       \
+        });                                                         \
+      return true;                                                  \
+    }();                                                            \
   }
 
 #endif

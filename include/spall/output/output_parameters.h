@@ -14,17 +14,16 @@ namespace Spall
     /** Parameters of subsection "Output". */
     struct Parameters
     {
-      std::string  directory         = "spall-output";
-      double       output_interval   = 0;
-      unsigned int statistics_every  = 10;
-      bool         write_particles   = true;
-      bool         test_mode         = false;
+      std::string                        directory        = "spall-output";
+      double                             output_interval  = 0;
+      unsigned int                       statistics_every = 10;
+      bool                               write_particles  = true;
+      bool                               test_mode        = false;
       std::vector<std::array<double, 3>> probe_points;
 
-      static void
-      declare_parameters(dealii::ParameterHandler &prm);
-      void
-      parse_parameters(dealii::ParameterHandler &prm, const unsigned int dim);
+      static void declare_parameters(dealii::ParameterHandler &prm);
+      void        parse_parameters(dealii::ParameterHandler &prm,
+                                   const unsigned int        dim);
     };
   } // namespace Output
 } // namespace Spall

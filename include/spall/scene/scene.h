@@ -30,12 +30,10 @@ namespace Spall
           const std::vector<std::string> &overrides);
 
     /** Declare every entry of every subsystem. */
-    static void
-    declare_parameters(dealii::ParameterHandler &prm);
+    static void declare_parameters(dealii::ParameterHandler &prm);
 
     /** The embedded default scene (a parameter file). */
-    static const std::string &
-    default_scene_text();
+    static const std::string &default_scene_text();
 
     /** The name of the file read, or "<default scene>". */
     const std::string &
@@ -76,12 +74,10 @@ namespace Spall
      * "file:line" where @p entry ("Subsection/Entry") was set, "--set" if an
      * override set it last, or "file (default value)" if it was not set.
      */
-    std::string
-    location(const std::string &entry) const;
+    std::string location(const std::string &entry) const;
 
     /** Format @p error as "location: entry: message". */
-    std::string
-    describe(const InputError &error) const;
+    std::string describe(const InputError &error) const;
 
     /** The parameters; subsystems parse their part from here. */
     mutable dealii::ParameterHandler prm;

@@ -31,10 +31,9 @@ namespace Spall
       std::string               initial_velocity_expression;
       std::string               initial_velocity_constants;
 
-      static void
-      declare_parameters(dealii::ParameterHandler &prm);
-      void
-      parse_parameters(dealii::ParameterHandler &prm, const unsigned int dim);
+      static void declare_parameters(dealii::ParameterHandler &prm);
+      void        parse_parameters(dealii::ParameterHandler &prm,
+                                   const unsigned int        dim);
     };
 
     /**
@@ -67,13 +66,11 @@ namespace Spall
       }
 
       /** Add the pressure load at time @p t to @p force. */
-      void
-      add_pressure_load(const double                          t,
-                        std::vector<dealii::Tensor<1, dim>> &force) const;
+      void add_pressure_load(const double                         t,
+                             std::vector<dealii::Tensor<1, dim>> &force) const;
 
       /** Set the nodal velocities to the initial velocity field. */
-      void
-      apply_initial_velocity(EFG::Subdomain<dim> &subdomain) const;
+      void apply_initial_velocity(EFG::Subdomain<dim> &subdomain) const;
 
     private:
       std::unique_ptr<dealii::FunctionParser<dim>> prescribed_velocity;

@@ -34,12 +34,11 @@ namespace Spall
        * target(location, t)[component], with target == nullptr meaning 0.
        * The function must outlive this object.
        */
-      void
-      add(const unsigned int              component,
-          const std::vector<index_type>  &node,
-          const std::vector<double>      &coefficient,
-          const dealii::Point<dim>       &location,
-          dealii::Function<dim>          *target);
+      void add(const unsigned int             component,
+               const std::vector<index_type> &node,
+               const std::vector<double>     &coefficient,
+               const dealii::Point<dim>      &location,
+               dealii::Function<dim>         *target);
 
       /**
        * Factorise C M^-1 C^T per component, with a diagonal shift of 1e-10
@@ -47,8 +46,7 @@ namespace Spall
        * the face centres of a box's edges produce, are tolerated. Throws
        * std::runtime_error if the factorisation fails nevertheless.
        */
-      void
-      initialize(const std::vector<double> &mass);
+      void initialize(const std::vector<double> &mass);
 
       /** Number of constraints. */
       unsigned int
@@ -64,29 +62,27 @@ namespace Spall
        * @p touched, so that the caller can account for the reaction
        * impulses M dv sparsely.
        */
-      void
-      apply(std::vector<dealii::Tensor<1, dim>> &velocity,
-            const double                          t,
-            std::vector<dealii::Tensor<1, dim>> &correction,
-            std::vector<index_type>             &touched) const;
+      void apply(std::vector<dealii::Tensor<1, dim>> &velocity,
+                 const double                         t,
+                 std::vector<dealii::Tensor<1, dim>> &correction,
+                 std::vector<index_type>             &touched) const;
 
       ~VelocityConstraints();
       VelocityConstraints();
       VelocityConstraints(VelocityConstraints &&) noexcept;
-      VelocityConstraints &
-      operator=(VelocityConstraints &&) noexcept;
+      VelocityConstraints &operator=(VelocityConstraints &&) noexcept;
 
     private:
       struct Row
       {
-        unsigned int                 component;
-        std::vector<index_type>      node;
-        std::vector<double>          coefficient;
-        dealii::Point<dim>           location;
-        dealii::Function<dim> *target;
+        unsigned int            component;
+        std::vector<index_type> node;
+        std::vector<double>     coefficient;
+        dealii::Point<dim>      location;
+        dealii::Function<dim>  *target;
       };
-      std::vector<Row>        rows;
-      std::vector<double>     inverse_mass;
+      std::vector<Row>    rows;
+      std::vector<double> inverse_mass;
       /** All nodes any constraint touches, sorted, unique. */
       std::vector<index_type> constrained_nodes;
 
