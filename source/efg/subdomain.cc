@@ -587,7 +587,24 @@ namespace Spall
             }
           else
             batch.state = state.data() + std::size_t(c0) * n_state;
-          material.update(batch);
+          try
+            {
+              material.update(batch);
+            }
+          catch (const std::exception &e)
+            {
+              // Name the particle: the model only knows its batch index.
+              unsigned int worst = 0;
+              for (unsigned int i = 1; i < nc; ++i)
+                if (dealii::determinant(Fc[i]) < dealii::determinant(Fc[worst]))
+                  worst = i;
+              throw std::runtime_error(
+                "material update failed at particle " +
+                std::to_string(c0 + worst) + " (reference position " +
+                point_to_string(cloud.position[c0 + worst]) +
+                ", det F = " + std::to_string(dealii::determinant(Fc[worst])) +
+                "): " + e.what());
+            }
 
           // Stabilisation: direct pair forces and the stress-like term Q.
           if (stabilized)

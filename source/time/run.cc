@@ -571,6 +571,7 @@ namespace Spall
       std::vector<index_type> constrained;
       double                  pending_reaction_work = 0;
       double                  pending_damping_work  = 0;
+      bool                    forces_failed         = false;
 
       // One pass of the loop per time level t^n: the velocity to t^{n+1/2}
       // and the constraint correction, which is a reaction force r^n =
@@ -767,10 +768,19 @@ namespace Spall
           t += h;
           ++step;
           h_prev = h;
-          {
-            dealii::TimerOutput::Scope scope(timer, "internal forces");
-            stabilization = subdomain->compute_forces(h, f_int);
-          }
+          try
+            {
+              dealii::TimerOutput::Scope scope(timer, "internal forces");
+              stabilization = subdomain->compute_forces(h, f_int);
+            }
+          catch (const std::runtime_error &e)
+            {
+              status  = "failed";
+              message = "at time " + format_time(t) + " s (step " +
+                        std::to_string(step) + "): " + e.what();
+              forces_failed = true;
+              break;
+            }
           external_force(t);
           {
             dealii::TimerOutput::Scope scope(timer, "time integration");
@@ -793,6 +803,13 @@ namespace Spall
         }
       if (progress)
         progress->finish();
+      if (forces_failed)
+        {
+          // The forces could not be computed: keep the state that caused
+          // it for inspection.
+          statistics_row();
+          write_particles(t, n_outputs);
+        }
 
       write_summary(status, message);
       if (!output_parameters.test_mode)

@@ -145,3 +145,18 @@ spall_cli_test(unknown_option --exit 1
   --stderr [=[^spall: error: unknown option '--frobnicate' \(see spall --help\)$]=]
   --no-output spall-output
   -- ${BIN} --frobnicate)
+
+# A run that goes unstable (a stable-step estimate from a single power
+# iteration, used without margin) is stopped by the guards: exit 2, a
+# message naming the time, the particle and the quantity, and a summary
+# with status "failed" next to the statistics written so far.
+spall_cli_test(unstable_run_stops
+  --copy ${SPALL}/good/small_box.prm
+  --exit 2
+  --stderr [=[^spall: the run failed: ]=]
+  --stderr [=[(at time [0-9.e+-]+ s .step [0-9]+.: material update failed at particle [0-9]+ .reference position|energy balance error [0-9.e+-]+ exceeds|non-finite)]=]
+  --file-matches small-box-output/summary.json [=["status": "failed"]=]
+  --file small-box-output/statistics.csv
+  -- ${BIN} small_box.prm --set "Time/Safety factor=1"
+     --set "Time/Eigenvalue iterations=1" --set "Time/End time=1e-3"
+     --set "Initial conditions/Velocity expression=sin(100*x)*sin(77*y)$<SEMICOLON> 0$<SEMICOLON> 0")
