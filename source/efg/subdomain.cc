@@ -239,15 +239,12 @@ namespace Spall
       const MLSShapeFunctions<dim> mls(
         Kernel{parameters.kernel, parameters.exponential_shape});
 
-      // Rows are built per particle on all threads, then concatenated.
-      struct Row
-      {
-        std::vector<index_type>             node;
-        std::vector<dealii::Tensor<1, dim>> gradient;
-        std::vector<double>                 value;
-      };
-      std::vector<Row> rows(n);
-
+      // Two passes over the particles, both on all threads: the first
+      // counts each row (the union of the supports covering the particle
+      // and its cell-face points), so that the CSR arrays are allocated
+      // once at their final size; the second evaluates the shape functions
+      // and fills the rows in place. No per-particle temporaries survive a
+      // particle, so the set-up peaks at the size of the result.
       auto failure = [&](const unsigned int          particle,
                          const dealii::Point<dim>   &x,
                          const SingularMomentMatrix &e) {
@@ -264,21 +261,62 @@ namespace Spall
         return InputError("EFG/Dilation", message.str());
       };
 
+      // The sorted union of the nodes covering particle i and its faces.
+      auto row_pattern = [&](const unsigned int       i,
+                             std::vector<index_type> &neighbors,
+                             std::vector<index_type> &pattern) {
+        search.find_covering_nodes(cloud.position[i], pattern);
+        for (unsigned int q = cloud.face_start[i]; q < cloud.face_start[i + 1];
+             ++q)
+          {
+            search.find_covering_nodes(cloud.face_point[q], neighbors);
+            pattern.insert(pattern.end(), neighbors.begin(), neighbors.end());
+          }
+        std::sort(pattern.begin(), pattern.end());
+        pattern.erase(std::unique(pattern.begin(), pattern.end()),
+                      pattern.end());
+      };
+
+      gradient.start.assign(n + 1, 0);
+      tbb::parallel_for(tbb::blocked_range<unsigned int>(0, n, 256),
+                        [&](const tbb::blocked_range<unsigned int> &range) {
+                          std::vector<index_type> neighbors, pattern;
+                          for (unsigned int i = range.begin(); i < range.end();
+                               ++i)
+                            {
+                              row_pattern(i, neighbors, pattern);
+                              gradient.start[i + 1] = pattern.size();
+                            }
+                        });
+      for (unsigned int i = 0; i < n; ++i)
+        gradient.start[i + 1] += gradient.start[i];
+      gradient.node.assign(gradient.start[n], 0);
+      gradient.coefficient.assign(gradient.start[n], dealii::Tensor<1, dim>());
+      value.assign(gradient.start[n], 0.0);
+
       std::exception_ptr first_error;
       std::mutex         error_mutex;
       tbb::parallel_for(
         tbb::blocked_range<unsigned int>(0, n, 256),
         [&](const tbb::blocked_range<unsigned int> &range) {
-          std::vector<index_type>                                    neighbors;
-          std::vector<double>                                        values;
-          std::vector<std::pair<index_type, dealii::Tensor<1, dim>>> acc;
-          std::vector<std::pair<index_type, double>>                 vals;
+          std::vector<index_type> neighbors, pattern;
+          std::vector<double>     values;
           for (unsigned int i = range.begin(); i < range.end(); ++i)
             {
               try
                 {
-                  acc.clear();
-                  vals.clear();
+                  row_pattern(i, neighbors, pattern);
+                  const unsigned int s = gradient.start[i];
+                  std::copy(pattern.begin(),
+                            pattern.end(),
+                            gradient.node.begin() + s);
+                  // Slot of node J in row i.
+                  auto slot = [&](const index_type J) {
+                    return s + (std::lower_bound(pattern.begin(),
+                                                 pattern.end(),
+                                                 J) -
+                                pattern.begin());
+                  };
                   const double inv_measure = 1.0 / cloud.cell_measure[i];
                   for (unsigned int q = cloud.face_start[i];
                        q < cloud.face_start[i + 1];
@@ -302,7 +340,8 @@ namespace Spall
                       const dealii::Tensor<1, dim> nw =
                         cloud.face_weighted_normal[q] * inv_measure;
                       for (unsigned int k = 0; k < neighbors.size(); ++k)
-                        acc.emplace_back(neighbors[k], values[k] * nw);
+                        gradient.coefficient[slot(neighbors[k])] +=
+                          values[k] * nw;
                     }
                   search.find_covering_nodes(cloud.position[i], neighbors);
                   try
@@ -319,37 +358,7 @@ namespace Spall
                       throw failure(i, cloud.position[i], e);
                     }
                   for (unsigned int k = 0; k < neighbors.size(); ++k)
-                    {
-                      vals.emplace_back(neighbors[k], values[k]);
-                      // Make sure the value pattern is part of the row.
-                      acc.emplace_back(neighbors[k], dealii::Tensor<1, dim>());
-                    }
-
-                  std::sort(acc.begin(),
-                            acc.end(),
-                            [](const auto &a, const auto &b) {
-                              return a.first < b.first;
-                            });
-                  Row &row = rows[i];
-                  row.node.clear();
-                  row.gradient.clear();
-                  for (const auto &entry : acc)
-                    if (!row.node.empty() && row.node.back() == entry.first)
-                      row.gradient.back() += entry.second;
-                    else
-                      {
-                        row.node.push_back(entry.first);
-                        row.gradient.push_back(entry.second);
-                      }
-                  row.value.assign(row.node.size(), 0.0);
-                  std::sort(vals.begin(), vals.end());
-                  std::size_t k = 0;
-                  for (const auto &v : vals)
-                    {
-                      while (row.node[k] != v.first)
-                        ++k;
-                      row.value[k] += v.second;
-                    }
+                    value[slot(neighbors[k])] += values[k];
                 }
               catch (...)
                 {
@@ -362,32 +371,6 @@ namespace Spall
         });
       if (first_error)
         std::rethrow_exception(first_error);
-
-      gradient.start.assign(n + 1, 0);
-      for (unsigned int i = 0; i < n; ++i)
-        gradient.start[i + 1] = gradient.start[i] + rows[i].node.size();
-      gradient.node.resize(gradient.start[n]);
-      gradient.coefficient.resize(gradient.start[n]);
-      value.resize(gradient.start[n]);
-      tbb::parallel_for(tbb::blocked_range<unsigned int>(0, n, 1024),
-                        [&](const tbb::blocked_range<unsigned int> &range) {
-                          for (unsigned int i = range.begin(); i < range.end();
-                               ++i)
-                            {
-                              const unsigned int s = gradient.start[i];
-                              std::copy(rows[i].node.begin(),
-                                        rows[i].node.end(),
-                                        gradient.node.begin() + s);
-                              std::copy(rows[i].gradient.begin(),
-                                        rows[i].gradient.end(),
-                                        gradient.coefficient.begin() + s);
-                              std::copy(rows[i].value.begin(),
-                                        rows[i].value.end(),
-                                        value.begin() + s);
-                            }
-                        });
-      rows.clear();
-      rows.shrink_to_fit();
 
       // Physical volumes and lumped masses.
       particle_volume.resize(n);
@@ -465,6 +448,18 @@ namespace Spall
           if (n_blocks > 1)
             block_force[b].assign(n, dealii::Tensor<1, dim>());
         }
+    }
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::release_cell_faces()
+    {
+      cloud.face_start           = {};
+      cloud.face_point           = {};
+      cloud.face_weighted_normal = {};
+      cloud.face_boundary_id     = {};
     }
 
 

@@ -220,6 +220,7 @@ namespace Spall
                                                           *subdomain,
                                                           idealization);
         boundary_conditions->apply_initial_velocity(*subdomain);
+        subdomain->release_cell_faces();
       }
       out << "  particles: " << subdomain->particles().description << "; "
           << subdomain->n_particles() << " particles, " << std::setprecision(3)

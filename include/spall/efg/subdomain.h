@@ -101,6 +101,13 @@ namespace Spall
         return cloud.n_particles();
       }
 
+      /**
+       * Free the particles' cell-face quadrature (about 300 bytes per
+       * particle in 3D): the gradients are built, and once the boundary
+       * conditions have taken what they need, the step loop never reads it.
+       */
+      void release_cell_faces();
+
       /** Average number of entries per gradient row (neighbours). */
       double mean_neighbors() const;
 
