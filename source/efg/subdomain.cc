@@ -456,10 +456,11 @@ namespace Spall
     void
     Subdomain<dim>::release_cell_faces()
     {
-      cloud.face_start           = {};
-      cloud.face_point           = {};
-      cloud.face_weighted_normal = {};
-      cloud.face_boundary_id     = {};
+      // Swapping with empty vectors frees the memory (clear() would not).
+      std::vector<unsigned int>().swap(cloud.face_start);
+      std::vector<dealii::Point<dim>>().swap(cloud.face_point);
+      std::vector<dealii::Tensor<1, dim>>().swap(cloud.face_weighted_normal);
+      std::vector<unsigned int>().swap(cloud.face_boundary_id);
     }
 
 
