@@ -337,59 +337,23 @@ namespace Spall
         return std::find(v.begin(), v.end(), id) != v.end();
       };
 
-      // Group each cell's consecutive face points into faces: same boundary
-      // id and (nearly) parallel normals.
-      struct Face
-      {
-        unsigned int           id;
-        dealii::Point<dim>     centre;
-        dealii::Tensor<1, dim> normal;
-      };
-      std::vector<Face>                   faces;
+      const std::vector<EFG::BoundaryFace<dim>> faces =
+        EFG::boundary_faces(cloud);
       std::set<unsigned int>              present;
       std::vector<dealii::Point<dim>>     load_points;
       std::vector<dealii::Tensor<1, dim>> load_weights;
-      for (unsigned int i = 0; i < cloud.n_particles(); ++i)
+      for (const auto &face : faces)
         {
-          unsigned int q = cloud.face_start[i];
-          while (q < cloud.face_start[i + 1])
-            {
-              const unsigned int id = cloud.face_boundary_id[q];
-              unsigned int       e  = q + 1;
-              const auto         n0 = cloud.face_weighted_normal[q] /
-                              cloud.face_weighted_normal[q].norm();
-              while (e < cloud.face_start[i + 1] &&
-                     cloud.face_boundary_id[e] == id &&
-                     cloud.face_weighted_normal[e] * n0 >
-                       0.9 * cloud.face_weighted_normal[e].norm())
-                ++e;
-              if (id != EFG::interior_face)
-                {
-                  present.insert(id);
-                  Face   face{id, dealii::Point<dim>(), {}};
-                  double w = 0;
-                  for (unsigned int k = q; k < e; ++k)
-                    {
-                      const double wk = cloud.face_weighted_normal[k].norm();
-                      face.centre += wk * cloud.face_point[k];
-                      face.normal += cloud.face_weighted_normal[k];
-                      w += wk;
-                      if (in(p.pressure, id))
-                        {
-                          double scale = 1;
-                          if (idealization == Idealization::axisymmetric)
-                            scale = 2 * M_PI * cloud.face_point[k][0];
-                          load_points.push_back(cloud.face_point[k]);
-                          load_weights.push_back(scale *
-                                                 cloud.face_weighted_normal[k]);
-                        }
-                    }
-                  face.centre /= w;
-                  face.normal /= face.normal.norm();
-                  faces.push_back(face);
-                }
-              q = e;
-            }
+          present.insert(face.boundary_id);
+          if (in(p.pressure, face.boundary_id))
+            for (unsigned int k = face.first_point; k < face.end_point; ++k)
+              {
+                const double scale = (idealization == Idealization::axisymmetric
+                                        ? 2 * M_PI * cloud.face_point[k][0]
+                                        : 1.0);
+                load_points.push_back(cloud.face_point[k]);
+                load_weights.push_back(scale * cloud.face_weighted_normal[k]);
+              }
         }
 
       const std::pair<const std::vector<unsigned int> *, const char *> lists[] =
@@ -415,16 +379,16 @@ namespace Spall
       std::vector<dealii::Point<dim>>      points;
       std::vector<unsigned int>            component;
       std::vector<dealii::Function<dim> *> target;
-      for (const Face &face : faces)
+      for (const auto &face : faces)
         {
-          if (in(p.fixed, face.id))
+          if (in(p.fixed, face.boundary_id))
             for (unsigned int d = 0; d < dim; ++d)
               {
                 points.push_back(face.centre);
                 component.push_back(d);
                 target.push_back(nullptr);
               }
-          else if (in(p.symmetry, face.id))
+          else if (in(p.symmetry, face.boundary_id))
             {
               unsigned int axis = dim;
               for (unsigned int d = 0; d < dim; ++d)
@@ -432,14 +396,15 @@ namespace Spall
                   axis = d;
               if (axis == dim)
                 throw InputError(bc + "Symmetry boundaries",
-                                 "boundary id " + std::to_string(face.id) +
+                                 "boundary id " +
+                                   std::to_string(face.boundary_id) +
                                    " is not a plane normal to a coordinate "
                                    "axis; symmetry conditions need one");
               points.push_back(face.centre);
               component.push_back(axis);
               target.push_back(nullptr);
             }
-          else if (in(p.velocity, face.id))
+          else if (in(p.velocity, face.boundary_id))
             for (unsigned int d = 0; d < dim; ++d)
               if (p.velocity_components[d])
                 {

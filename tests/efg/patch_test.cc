@@ -50,43 +50,6 @@ namespace
 
 
 
-  /** Centres of the boundary faces (consecutive points, same normal). */
-  template <int dim>
-  std::vector<dealii::Point<dim>>
-  boundary_face_centres(const Spall::EFG::ParticleCloud<dim> &cloud)
-  {
-    std::vector<dealii::Point<dim>> centres;
-    for (unsigned int i = 0; i < cloud.n_particles(); ++i)
-      for (unsigned int q = cloud.face_start[i]; q < cloud.face_start[i + 1];)
-        {
-          const unsigned int id = cloud.face_boundary_id[q];
-          const auto         n0 = cloud.face_weighted_normal[q] /
-                          cloud.face_weighted_normal[q].norm();
-          unsigned int e = q + 1;
-          while (e < cloud.face_start[i + 1] &&
-                 cloud.face_boundary_id[e] == id &&
-                 cloud.face_weighted_normal[e] * n0 >
-                   0.9 * cloud.face_weighted_normal[e].norm())
-            ++e;
-          if (id != Spall::EFG::interior_face)
-            {
-              dealii::Point<dim> c;
-              double             w = 0;
-              for (unsigned int k = q; k < e; ++k)
-                {
-                  const double wk = cloud.face_weighted_normal[k].norm();
-                  c += wk * cloud.face_point[k];
-                  w += wk;
-                }
-              centres.push_back(c / w);
-            }
-          q = e;
-        }
-    return centres;
-  }
-
-
-
   /**
    * Solve the patch test on @p cloud; return the largest deviation of the
    * particles' displacement gradients from the prescribed one, relative to
@@ -135,7 +98,9 @@ namespace
 
     // Collocation of the physical displacement at the boundary face
     // centres, every component.
-    const auto centres = boundary_face_centres(subdomain.particles());
+    std::vector<dealii::Point<dim>> centres;
+    for (const auto &face : Spall::EFG::boundary_faces(subdomain.particles()))
+      centres.push_back(face.centre);
     const Spall::EFG::CSRRows<double> rows = subdomain.shape_values_at(centres);
     const unsigned int                n_all = centres.size() * dim;
     Eigen::MatrixXd                   C     = Eigen::MatrixXd::Zero(n_all, nd);

@@ -97,6 +97,64 @@ namespace Spall
         ++face_start.back();
       }
     };
+
+    /** A boundary face of a particle cell: its quadrature points grouped. */
+    template <int dim>
+    struct BoundaryFace
+    {
+      /** The particle whose cell the face bounds. */
+      unsigned int particle;
+      /** Boundary id of the face. */
+      unsigned int boundary_id;
+      /** Its face points [first_point, end_point) in the cloud's arrays. */
+      unsigned int first_point, end_point;
+      /** Area-weighted centre of the face. Units: m. */
+      dealii::Point<dim> centre;
+      /** Outward unit normal (the mean over the face). */
+      dealii::Tensor<1, dim> normal;
+    };
+
+    /**
+     * The boundary faces of all cells: consecutive face points of a cell
+     * with the same boundary id and (nearly, within about 25 degrees)
+     * parallel normals form one face, as the generators write them.
+     */
+    template <int dim>
+    std::vector<BoundaryFace<dim>>
+    boundary_faces(const ParticleCloud<dim> &cloud)
+    {
+      std::vector<BoundaryFace<dim>> faces;
+      for (unsigned int i = 0; i < cloud.n_particles(); ++i)
+        for (unsigned int q = cloud.face_start[i]; q < cloud.face_start[i + 1];)
+          {
+            const unsigned int id = cloud.face_boundary_id[q];
+            const auto         n0 = cloud.face_weighted_normal[q] /
+                            cloud.face_weighted_normal[q].norm();
+            unsigned int e = q + 1;
+            while (e < cloud.face_start[i + 1] &&
+                   cloud.face_boundary_id[e] == id &&
+                   cloud.face_weighted_normal[e] * n0 >
+                     0.9 * cloud.face_weighted_normal[e].norm())
+              ++e;
+            if (id != interior_face)
+              {
+                BoundaryFace<dim> face{i, id, q, e, {}, {}};
+                double            w = 0;
+                for (unsigned int k = q; k < e; ++k)
+                  {
+                    const double wk = cloud.face_weighted_normal[k].norm();
+                    face.centre += wk * cloud.face_point[k];
+                    face.normal += cloud.face_weighted_normal[k];
+                    w += wk;
+                  }
+                face.centre /= w;
+                face.normal /= face.normal.norm();
+                faces.push_back(face);
+              }
+            q = e;
+          }
+      return faces;
+    }
   } // namespace EFG
 } // namespace Spall
 
