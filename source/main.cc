@@ -36,7 +36,8 @@ Options:
   --threads N             number of threads (default: all cores)
 
 Exit status: 0 success, 1 invalid input, 2 the run failed (non-finite
-values, energy guard), 3 internal error.
+values, energy guard, a material point that failed, e.g. inverted), with
+its summary.json written, 3 internal error.
 )";
 } // namespace
 

@@ -55,7 +55,7 @@ namespace Spall
           "relative displacement that the smoothed gradient does not "
           "explain (zero for linear fields). SCNI alone keeps the "
           "hourglass pattern of a lattice bounded (tests/time/energy.cc); "
-          "the penalty costs about 3-4 times the internal-force time "
+          "the penalty makes the step loop 2 to 3.5 times slower "
           "(doc/performance.md), so it is off by default.");
         prm.declare_entry("Stabilization coefficient",
                           "0.002",
@@ -231,9 +231,39 @@ namespace Spall
                          "particle spacing)");
       sort_along_morton_curve(cloud);
 
-      std::vector<double> radius(n);
+      // Support radii: dilation times the particle's size, taken as the
+      // larger of its spacing (the cube root of the cell volume) and twice
+      // the distance from the particle to its farthest cell-face centre.
+      // The two agree on a lattice; for elongated cells of unstructured
+      // meshes the second keeps every face point covered.
       for (unsigned int i = 0; i < n; ++i)
-        radius[i] = parameters.dilation * cloud.spacing[i];
+        for (unsigned int q = cloud.face_start[i]; q < cloud.face_start[i + 1];)
+          {
+            const auto n0 = cloud.face_weighted_normal[q] /
+                            cloud.face_weighted_normal[q].norm();
+            unsigned int       e = q + 1;
+            dealii::Point<dim> centre =
+              cloud.face_weighted_normal[q].norm() * cloud.face_point[q];
+            double w = cloud.face_weighted_normal[q].norm();
+            while (e < cloud.face_start[i + 1] &&
+                   cloud.face_weighted_normal[e] * n0 >
+                     0.9 * cloud.face_weighted_normal[e].norm())
+              {
+                const double we = cloud.face_weighted_normal[e].norm();
+                centre += we * cloud.face_point[e];
+                w += we;
+                ++e;
+              }
+            // (Round-off must not change the lattice's radii: the margin.)
+            const double extent = 2 * cloud.position[i].distance(centre / w);
+            if (extent > (1 + 1e-9) * cloud.spacing[i])
+              cloud.spacing[i] = extent;
+            q = e;
+          }
+      support_radius.resize(n);
+      for (unsigned int i = 0; i < n; ++i)
+        support_radius[i] = parameters.dilation * cloud.spacing[i];
+      const std::vector<double> &radius = support_radius;
 
       const NeighborSearch<dim>    search(cloud.position, radius);
       const MLSShapeFunctions<dim> mls(
@@ -817,10 +847,7 @@ namespace Spall
     Subdomain<dim>::shape_values_at(
       const std::vector<dealii::Point<dim>> &x) const
     {
-      const unsigned int  n = n_particles();
-      std::vector<double> radius(n);
-      for (unsigned int i = 0; i < n; ++i)
-        radius[i] = parameters.dilation * cloud.spacing[i];
+      const std::vector<double>   &radius = support_radius;
       const NeighborSearch<dim>    search(cloud.position, radius);
       const MLSShapeFunctions<dim> mls(
         Kernel{parameters.kernel, parameters.exponential_shape});

@@ -429,7 +429,7 @@ namespace Spall
         }
       catch (const std::runtime_error &e)
         {
-          throw InputError(bc + "Fixed boundaries", e.what());
+          throw InputError("Boundary conditions", e.what());
         }
 
       // Unit pressure load: f_J = -sum_q N_J(x_q) n_q w_q.

@@ -14,6 +14,7 @@
 #include <spall/time/time_parameters.h>
 
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 
@@ -222,6 +223,28 @@ namespace Spall
         boundary_conditions->apply_initial_velocity(*subdomain);
         subdomain->release_cell_faces();
       }
+      if (!output_parameters.probe_points.empty())
+        {
+          std::vector<dealii::Point<dim>> points;
+          for (const auto &x : output_parameters.probe_points)
+            {
+              dealii::Point<dim> p;
+              for (unsigned int d = 0; d < dim; ++d)
+                p[d] = x[d];
+              points.push_back(p);
+            }
+          try
+            {
+              probe_shape = subdomain->shape_values_at(points);
+            }
+          catch (const InputError &e)
+            {
+              throw InputError("Output/Probe points",
+                               std::string("a probe point lies outside the "
+                                           "particles' supports: ") +
+                                 e.what());
+            }
+        }
       out << "  particles: " << subdomain->particles().description << "; "
           << subdomain->n_particles() << " particles, " << std::setprecision(3)
           << subdomain->mean_neighbors() << " neighbours per particle, volume "
@@ -402,8 +425,8 @@ namespace Spall
       summary.set("energy_balance_error", energy_error);
       summary.set("max_energy_balance_error", max_energy_error);
       summary.set("n_threads",
-                  static_cast<unsigned int>(
-                    tbb::this_task_arena::max_concurrency()));
+                  static_cast<unsigned int>(tbb::global_control::active_value(
+                    tbb::global_control::max_allowed_parallelism)));
       const double wall = std::chrono::duration<double>(
                             std::chrono::steady_clock::now() - start_time)
                             .count();
@@ -463,16 +486,11 @@ namespace Spall
       std::unique_ptr<Output::StatisticsFile> probes;
       if (!output_parameters.probe_points.empty())
         {
-          std::vector<dealii::Point<dim>>             points;
           std::vector<Output::StatisticsFile::Column> probe_columns = {
             {"time", "s", false}};
           for (unsigned int p = 0; p < output_parameters.probe_points.size();
                ++p)
             {
-              dealii::Point<dim> x;
-              for (unsigned int d = 0; d < dim; ++d)
-                x[d] = output_parameters.probe_points[p][d];
-              points.push_back(x);
               const std::string prefix = "p" + std::to_string(p) + "_";
               for (const char *q : {"u", "v"})
                 for (unsigned int d = 0; d < dim; ++d)
@@ -482,7 +500,6 @@ namespace Spall
               for (const char *s : {"sxx", "syy", "szz", "sxy", "syz", "sxz"})
                 probe_columns.push_back({prefix + s, "Pa", false});
             }
-          probe_shape = subdomain->shape_values_at(points);
           probes =
             std::make_unique<Output::StatisticsFile>(directory + "/probes.csv",
                                                      probe_columns);
@@ -690,7 +707,10 @@ namespace Spall
                                          std::abs(external_work),
                                          initial_energy});
           energy_error       = scale > 0 ? std::abs(total) / scale : 0.0;
-          max_energy_error   = std::max(max_energy_error, energy_error);
+          // Like the guard, skip the first steps, where the energies are
+          // round-off and their ratio means nothing.
+          if (step > 10)
+            max_energy_error = std::max(max_energy_error, energy_error);
           if (!std::isfinite(kinetic) || !std::isfinite(internal_work))
             {
               for (unsigned int i = 0; i < n && message.empty(); ++i)

@@ -41,8 +41,10 @@ namespace Spall
                           dealii::Patterns::Double(0),
                           "The run stops with an error when the energy "
                           "balance error |E_kin + W_int + W_damp - W_ext - "
-                          "E_0| / max(E_kin, W_int, W_ext) exceeds this "
-                          "fraction. 0 disables the guard. Dimensionless.");
+                          "E_0| / max(E_kin, |W_int|, |W_ext|, E_0) exceeds "
+                          "this fraction after the first 10 steps (W_int "
+                          "includes the stabilisation energy). 0 disables "
+                          "the guard. Dimensionless.");
         prm.declare_entry("Mass damping",
                           "0",
                           dealii::Patterns::Double(0),

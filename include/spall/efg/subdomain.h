@@ -213,6 +213,8 @@ namespace Spall
 
       std::vector<double> particle_volume;
       std::vector<double> lumped_mass;
+      /** Support radius of each particle. Units: m. */
+      std::vector<double> support_radius;
       /** Pair-penalty factor of each particle. Units: N m. */
       std::vector<double> stabilization_factor;
 
