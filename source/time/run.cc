@@ -580,11 +580,13 @@ namespace Spall
         progress =
           std::make_unique<Output::Progress>(time_parameters.end_time, out);
 
-      const double            c      = time_parameters.mass_damping;
-      const double            bound  = time_parameters.energy_error_bound;
-      const double            t_end  = time_parameters.end_time;
-      double                  h_prev = 0;
-      std::string             status = "completed", message;
+      const double            dt_0         = dt;
+      const double            wave_speed_0 = subdomain->max_wave_speed();
+      const double            c            = time_parameters.mass_damping;
+      const double            bound        = time_parameters.energy_error_bound;
+      const double            t_end        = time_parameters.end_time;
+      double                  h_prev       = 0;
+      std::string             status       = "completed", message;
       Vector                  dv(n);
       std::vector<index_type> constrained;
       double                  pending_reaction_work = 0;
@@ -602,6 +604,16 @@ namespace Spall
         {
           final_level =
             !(t < t_end * (1 - 1e-12)) || step >= time_parameters.max_steps;
+          // The stable step scales with the inverse of the largest wave
+          // speed: every 100 steps it is checked against the one at the
+          // start and the step shrinks (never grows) with it.
+          if (step > 0 && step % 100 == 0 &&
+              time_parameters.fixed_time_step == 0)
+            {
+              const double c_now = subdomain->max_wave_speed();
+              if (c_now > wave_speed_0)
+                dt = std::min(dt, dt_0 * wave_speed_0 / c_now);
+            }
           const double h     = final_level ? 0.0 : std::min(dt, t_end - t);
           const double h_avg = 0.5 * (h_prev + h);
 
