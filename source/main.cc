@@ -9,9 +9,13 @@
 
 #include <tbb/global_control.h>
 
+#include <boost/property_tree/json_parser.hpp>
+#include <boost/property_tree/ptree.hpp>
+
 #include <exception>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -39,6 +43,96 @@ Exit status: 0 success, 1 invalid input, 2 the run failed (non-finite
 values, energy guard, a material point that failed, e.g. inverted), with
 its summary.json written, 3 internal error.
 )";
+  /** Break @p text into lines of at most 76 characters after @p prefix. */
+  void
+  print_wrapped(std::ostream      &out,
+                const std::string &prefix,
+                const std::string &text)
+  {
+    std::istringstream words(text);
+    std::string        word, line;
+    while (words >> word)
+      {
+        if (!line.empty() && prefix.size() + line.size() + word.size() >= 78)
+          {
+            out << prefix << line << "\n";
+            line.clear();
+          }
+        line += (line.empty() ? "" : " ") + word;
+      }
+    if (!line.empty())
+      out << prefix << line << "\n";
+  }
+
+
+
+  /** Undo deal.II's mangling of names in its JSON output ("_20" = ' '). */
+  std::string
+  demangle(const std::string &s)
+  {
+    std::string result;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (s[i] == '_' && i + 2 < s.size())
+        {
+          result +=
+            static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+          i += 2;
+        }
+      else
+        result += s[i];
+    return result;
+  }
+
+
+
+  /** One subsection of the parameter tree, recursively. */
+  void
+  print_tree(const boost::property_tree::ptree &tree,
+             const std::string                 &indent,
+             std::ostream                      &out)
+  {
+    for (const auto &child : tree)
+      {
+        const std::string name = demangle(child.first);
+        if (child.second.get_optional<std::string>("value"))
+          {
+            const auto &entry = child.second;
+            out << "\n";
+            print_wrapped(out,
+                          indent + "# ",
+                          entry.get<std::string>("documentation", ""));
+            print_wrapped(out,
+                          indent + "# Allowed: ",
+                          entry.get<std::string>("pattern_description", ""));
+            out << indent << "set " << name << " = "
+                << entry.get<std::string>("default_value", "") << "\n";
+          }
+        else
+          {
+            out << "\n" << indent << "subsection " << name << "\n";
+            print_tree(child.second, indent + "  ", out);
+            out << indent << "end\n";
+          }
+      }
+  }
+
+
+
+  /**
+   * Every entry with its documentation (units in the text), the values it
+   * allows and its default, as a parameter file that parses.
+   */
+  void
+  print_parameters(dealii::ParameterHandler &prm, std::ostream &out)
+  {
+    std::stringstream json;
+    prm.print_parameters(json, dealii::ParameterHandler::JSON);
+    boost::property_tree::ptree tree;
+    boost::property_tree::read_json(json, tree);
+    out << "# Every entry of a Spall scene, with its documentation, the values "
+           "it\n# allows and its default (spall --print-parameters).\n";
+    print_tree(tree, "", out);
+  }
 } // namespace
 
 
@@ -69,10 +163,7 @@ main(int argc, char **argv)
             {
               dealii::ParameterHandler prm;
               Spall::Scene::declare_parameters(prm);
-              prm.print_parameters(
-                std::cout,
-                dealii::ParameterHandler::PRM |
-                  dealii::ParameterHandler::KeepDeclarationOrder);
+              print_parameters(prm, std::cout);
               return 0;
             }
           else if (arg == "--print-default-scene")

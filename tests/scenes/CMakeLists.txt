@@ -40,6 +40,7 @@ spall_cli_test(print_parameters
   --stdout [=[^ *set Dilation += 1\.6$]=]
   --stdout [=[# Support radius of each particle as a multiple of its spacing]=]
   --stdout [=[Units: m\.]=]
+  --stdout [=[^ *# Allowed: \[Double 0\.\.\.MAX_DOUBLE \(inclusive\)\]$]=]
   -- ${BIN} --print-parameters)
 spall_cli_test(validate_good
   --copy ${SPALL}/good/small_box.prm
