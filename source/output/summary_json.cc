@@ -1,3 +1,4 @@
+#include <spall/output/atomic_file.h>
 #include <spall/output/summary_json.h>
 
 #include <cerrno>
@@ -337,30 +338,10 @@ namespace Spall
     void
     JsonObject::write(const std::string &filename) const
     {
-      const std::string text         = dump() + "\n";
-      const std::string tmp_filename = filename + ".tmp";
-      {
-        std::ofstream out(tmp_filename, std::ios::binary | std::ios::trunc);
-        if (!out)
-          throw std::runtime_error("Could not open <" + tmp_filename +
-                                   "> for writing: " + std::strerror(errno));
+      const std::string text = dump() + "\n";
+      write_atomically(filename, [&](std::ostream &out) {
         out.write(text.data(), text.size());
-        out.close();
-        if (!out)
-          {
-            std::remove(tmp_filename.c_str());
-            throw std::runtime_error("Could not write <" + tmp_filename +
-                                     "> (disk full?)");
-          }
-      }
-      if (std::rename(tmp_filename.c_str(), filename.c_str()) != 0)
-        {
-          const int error = errno;
-          std::remove(tmp_filename.c_str());
-          throw std::runtime_error("Could not rename <" + tmp_filename +
-                                   "> to <" + filename +
-                                   ">: " + std::strerror(error));
-        }
+      });
     }
   } // namespace Output
 } // namespace Spall

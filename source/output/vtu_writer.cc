@@ -1,3 +1,4 @@
+#include <spall/output/atomic_file.h>
 #include <spall/output/vtu_writer.h>
 
 #include <cerrno>
@@ -17,48 +18,6 @@ namespace Spall
   {
     namespace
     {
-      /**
-       * Write a file through @p writer into `filename + ".tmp"`, then rename
-       * it to @p filename. On any failure the temporary file is removed and
-       * the previous @p filename, if any, is left untouched.
-       */
-      template <typename Writer>
-      void
-      write_atomically(const std::string &filename, const Writer &writer)
-      {
-        const std::string tmp_filename = filename + ".tmp";
-        try
-          {
-            std::ofstream out(tmp_filename, std::ios::binary | std::ios::trunc);
-            if (!out)
-              throw std::runtime_error(
-                "Could not open <" + tmp_filename +
-                "> for writing: " + std::strerror(errno));
-            // Numbers in the file must not depend on a global locale.
-            out.imbue(std::locale::classic());
-            writer(out);
-            out.close();
-            if (!out)
-              throw std::runtime_error("Could not write <" + tmp_filename +
-                                       "> (disk full?)");
-          }
-        catch (...)
-          {
-            std::remove(tmp_filename.c_str());
-            throw;
-          }
-        if (std::rename(tmp_filename.c_str(), filename.c_str()) != 0)
-          {
-            const int error = errno;
-            std::remove(tmp_filename.c_str());
-            throw std::runtime_error("Could not rename <" + tmp_filename +
-                                     "> to <" + filename +
-                                     ">: " + std::strerror(error));
-          }
-      }
-
-
-
       /** @p text with the five XML special characters replaced by entities. */
       std::string
       xml_escape(const std::string &text)

@@ -3,6 +3,7 @@
 #include <spall/efg/particle_generator.h>
 #include <spall/efg/subdomain.h>
 #include <spall/material/interface.h>
+#include <spall/output/atomic_file.h>
 #include <spall/output/output_parameters.h>
 #include <spall/output/progress.h>
 #include <spall/output/statistics_file.h>
@@ -457,13 +458,14 @@ namespace Spall
           scene.name() == "<default scene>"
             ? "default-scene.prm"
             : std::filesystem::path(scene.name()).filename().string();
-        std::ofstream(directory + "/" + copy) << scene.text();
+        Output::write_atomically(directory + "/" + copy,
+                                 [&](std::ostream &o) { o << scene.text(); });
         if (!scene.overrides().empty())
-          {
-            std::ofstream o(directory + "/overrides.txt");
-            for (const auto &s : scene.overrides())
-              o << "--set \"" << s << "\"\n";
-          }
+          Output::write_atomically(directory + "/overrides.txt",
+                                   [&](std::ostream &o) {
+                                     for (const auto &s : scene.overrides())
+                                       o << "--set \"" << s << "\"\n";
+                                   });
       }
 
       std::vector<Output::StatisticsFile::Column> columns = {
