@@ -82,14 +82,23 @@ namespace Spall
 
 
 
+    /** @p parts joined by @p separator. */
+    std::string
+    join(const std::vector<std::string> &parts, const std::string &separator)
+    {
+      std::string text;
+      for (const std::string &p : parts)
+        text += (text.empty() ? "" : separator) + p;
+      return text;
+    }
+
+
+
     /** Join path parts with '/'. */
     std::string
     join_path(const std::vector<std::string> &parts)
     {
-      std::string path;
-      for (const std::string &p : parts)
-        path += (path.empty() ? "" : "/") + p;
-      return path;
+      return join(parts, "/");
     }
 
 
@@ -146,9 +155,7 @@ namespace Spall
     std::string
     comma_list(const std::vector<std::string> &names)
     {
-      std::string list;
-      for (const std::string &n : names)
-        list += (list.empty() ? "" : ", ") + n;
+      const std::string list = join(names, ", ");
       return list.empty() ? std::string("(none)") : list;
     }
 

@@ -593,7 +593,10 @@ namespace Spall
       std::vector<index_type> constrained;
       double                  pending_reaction_work = 0;
       double                  pending_damping_work  = 0;
-      bool                    forces_failed         = false;
+      // Each node's share of the damping work that belongs to t^{n+1}
+      // (allocated once, used only with damping).
+      std::vector<double> later;
+      bool                forces_failed = false;
 
       // One pass of the loop per time level t^n: the velocity to t^{n+1/2}
       // and the constraint correction, which is a reaction force r^n =
@@ -675,13 +678,15 @@ namespace Spall
             };
             if (c > 0)
               {
-                std::vector<double> later(n);
+                later.resize(n);
                 damping_work += deterministic_sum(n, [&](const unsigned int i) {
                   later[i] = 0;
                   return damping(i, previous(i, {}), v[i], later[i]);
                 });
-                for (const double l : later)
-                  pending_damping_work += l;
+                pending_damping_work +=
+                  deterministic_sum(n, [&](const unsigned int i) {
+                    return later[i];
+                  });
                 for (const index_type i : constrained)
                   {
                     double later_exact = 0, later_approx = 0;
