@@ -60,6 +60,7 @@ def run(binary, discretization, threads, out):
     args = [binary, SCENE, '--threads', str(threads),
             '--set', 'Discretization=' + discretization,
             '--set', 'Output/Write particles=false',
+            '--set', 'Output/Write FE mesh=false',
             '--set', 'Output/Output directory=' + out]
     start = time.perf_counter()
     p = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)

@@ -89,6 +89,7 @@ def run(binary, scratch, key):
             # guard (5 %) would stop those runs.
             '--set', 'Time/Energy error bound=0.2',
             '--set', 'Output/Write particles=false',
+            '--set', 'Output/Write FE mesh=false',
             '--set', 'Output/Test mode=true',
             '--set', 'Output/Output directory=' + out]
     if dim == 3:

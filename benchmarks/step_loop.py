@@ -36,6 +36,7 @@ def run(binary, n_target, threads, stabilization, out):
             '--set', 'Time/End time=%g' % (steps * dt),
             '--set', 'Time/Eigenvalue iterations=3',
             '--set', 'Output/Write particles=false',
+            '--set', 'Output/Write FE mesh=false',
             '--set', 'Output/Statistics interval=1000000',
             '--set', 'Output/Test mode=true',
             '--set', 'Output/Output directory=' + out]

@@ -4,10 +4,10 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <spall/base/input_error.h>
-#include <spall/material/point_test.h>
+#include <spall/run/run.h>
 #include <spall/scene/scene.h>
-#include <spall/time/compare.h>
-#include <spall/time/run.h>
+#include <spall/study/compare.h>
+#include <spall/study/material_point.h>
 
 #include <tbb/global_control.h>
 
@@ -169,10 +169,9 @@ valid, the others ran), 3 internal error.
   int
   material_point(const std::vector<std::string> &args)
   {
-    const Spall::ParameterFileKind &kind =
-      Spall::Material::point_test_file_kind();
-    std::string                           file;
-    std::vector<std::string>              overrides;
+    const Spall::ParameterFileKind &kind = Spall::Study::point_test_file_kind();
+    std::string                     file;
+    std::vector<std::string>        overrides;
     std::unique_ptr<Spall::ParameterFile> parameters;
     try
       {
@@ -222,8 +221,8 @@ valid, the others ran), 3 internal error.
 
         parameters =
           std::make_unique<Spall::ParameterFile>(kind, file, overrides);
-        const Spall::Material::PointTestResult result =
-          Spall::Material::run_point_test(*parameters, std::cout, std::cerr);
+        const Spall::Study::PointTestResult result =
+          Spall::Study::run_point_test(*parameters, std::cout, std::cerr);
         if (!result.completed)
           {
             std::cerr << "spall material-point: the test failed "

@@ -32,6 +32,22 @@ foreach(source ${SPALL_TEST_SOURCES})
   endif()
 endforeach()
 
+# The layout: no include cycle between the subsystem folders
+# (doc/architecture.md), and the check itself finds a planted one.
+find_program(SPALL_PYTHON3 python3 REQUIRED)
+add_test(NAME layout/include_layers
+  COMMAND ${SPALL_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_include_layers.py
+          ${CMAKE_SOURCE_DIR})
+add_test(NAME layout/include_layers_self_test
+  COMMAND ${SPALL_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_include_layers.py
+          --self-test)
+# benchmarks/scene_summaries.py (results equal between two builds) in a
+# smoke run: determinism of one scene, and a planted difference is found.
+add_test(NAME benchmarks/scene_summaries
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/scene_summaries_smoke.sh
+          $<TARGET_FILE:spall-bin> ${CMAKE_SOURCE_DIR})
+set_tests_properties(benchmarks/scene_summaries PROPERTIES TIMEOUT 300)
+
 # Scene tests driven through the command line (bad input and the like).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/CMakeLists.txt)
   add_subdirectory(scenes)

@@ -4,8 +4,8 @@
 // Helpers shared by the scene-level tests: run a parameter file of the
 // project with overrides into a fresh directory, and read its CSV output.
 
+#include <spall/run/run.h>
 #include <spall/scene/scene.h>
-#include <spall/time/run.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -53,6 +53,7 @@ namespace SpallTest
     overrides.insert(overrides.begin(),
                      {"Output/Output directory=" + dir,
                       "Output/Write particles=false",
+                      "Output/Write FE mesh=false",
                       "Output/Test mode=true"});
     const Spall::Scene     scene_(source_dir() + "/parameter_files/" + scene,
                               overrides);

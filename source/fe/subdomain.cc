@@ -113,7 +113,7 @@ namespace Spall
           {
             const std::size_t p  = (std::size_t(b) * n_q + q) * n_lanes + l;
             const auto       &Fp = F[p];
-            mean += P[p] * transpose(Fp) / determinant(Fp);
+            mean += Material::cauchy_stress(P[p], Fp);
           }
         return mean / double(n_q);
       }

@@ -1,10 +1,10 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
 
+#include <spall/base/effects.h>
 #include <spall/base/input_error.h>
 #include <spall/material/holmquist_johnson_cook.h>
 #include <spall/material/linear_elastic.h>
-#include <spall/scene/effects.h>
 
 #include <algorithm>
 #include <cerrno>

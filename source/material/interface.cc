@@ -1,8 +1,8 @@
 #include <deal.II/base/parameter_handler.h>
 
+#include <spall/base/effects.h>
 #include <spall/base/input_error.h>
 #include <spall/material/interface.h>
-#include <spall/scene/effects.h>
 
 #include <algorithm>
 #include <cctype>

@@ -38,6 +38,12 @@ namespace Spall
                           dealii::Patterns::Bool(),
                           "Write the particles as VTU files with a .pvd "
                           "time series.");
+        prm.declare_entry("Write FE mesh",
+                          "true",
+                          dealii::Patterns::Bool(),
+                          "Write the FE mesh (fe and coupled runs) as VTU "
+                          "files (PVTU under MPI) in the same .pvd time "
+                          "series.");
         prm.declare_entry("Probe points",
                           "",
                           dealii::Patterns::Anything(),
@@ -71,6 +77,7 @@ namespace Spall
         output_interval  = prm.get_double("Output interval");
         statistics_every = prm.get_integer("Statistics interval");
         write_particles  = prm.get_bool("Write particles");
+        write_fe_mesh    = prm.get_bool("Write FE mesh");
         test_mode        = prm.get_bool("Test mode");
         probe_points.clear();
         for (const std::string &p :

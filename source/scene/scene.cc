@@ -1,13 +1,13 @@
 #include <deal.II/base/exceptions.h>
 
+#include <spall/base/effects.h>
+#include <spall/constraints/boundary_conditions.h>
 #include <spall/coupling/conversion.h>
 #include <spall/efg/particle_generator.h>
 #include <spall/efg/subdomain.h>
 #include <spall/material/interface.h>
 #include <spall/output/output_parameters.h>
-#include <spall/scene/effects.h>
 #include <spall/scene/scene.h>
-#include <spall/time/boundary_conditions.h>
 #include <spall/time/time_parameters.h>
 
 #include <algorithm>
@@ -460,7 +460,7 @@ namespace Spall
     Coupling::Parameters::declare_parameters(prm);
     Material::declare_parameters(prm);
     Effects::declare_parameters(prm);
-    Time::BoundaryConditionParameters::declare_parameters(prm);
+    Constraints::BoundaryConditionParameters::declare_parameters(prm);
     Time::Parameters::declare_parameters(prm);
     Output::Parameters::declare_parameters(prm);
   }

@@ -14,11 +14,11 @@
 
 #include <gtest/gtest.h>
 
+#include <spall/base/effects.h>
 #include <spall/efg/lattice_particles.h>
 #include <spall/efg/mesh_particles.h>
 #include <spall/efg/subdomain.h>
 #include <spall/material/interface.h>
-#include <spall/scene/effects.h>
 
 #include <Eigen/Dense>
 

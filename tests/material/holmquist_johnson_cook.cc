@@ -13,9 +13,9 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/symmetric_tensor.h>
 
+#include <spall/base/effects.h>
 #include <spall/base/input_error.h>
 #include <spall/material/holmquist_johnson_cook.h>
-#include <spall/scene/effects.h>
 
 #include <gtest/gtest.h>
 

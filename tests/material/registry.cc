@@ -4,9 +4,9 @@
 // cannot simulate is refused rather than silently ignored.
 #include <deal.II/base/parameter_handler.h>
 
+#include <spall/base/effects.h>
 #include <spall/base/input_error.h>
 #include <spall/material/interface.h>
-#include <spall/scene/effects.h>
 
 #include <gtest/gtest.h>
 

@@ -7,11 +7,11 @@
 #include <deal.II/base/numbers.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <spall/base/effects.h>
 #include <spall/base/input_error.h>
 #include <spall/material/linear_elastic.h>
 #include <spall/material/point_driver.h>
 #include <spall/material/viscous_damage.h>
-#include <spall/scene/effects.h>
 
 #include <gtest/gtest.h>
 

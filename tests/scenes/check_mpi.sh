@@ -20,7 +20,7 @@ trap 'rm -rf "$work"' EXIT
 cd "$work"
 fail() { echo "check_mpi: $*" >&2; exit 1; }
 common=(--set Discretization=fe --set "Output/Probe points=" --set "Output/Test mode=true"
-        --set "Output/Write particles=false")
+        --set "Output/Write particles=false" --set "Output/Write FE mesh=false")
 mpirun --oversubscribe -np 1 "$spall" "$scene" "${common[@]}" \
   --set "Output/Output directory=$work/np1" > np1.log 2>&1 || { cat np1.log; fail "1 rank failed"; }
 mpirun --oversubscribe -np 2 "$spall" "$scene" "${common[@]}" \

@@ -25,6 +25,16 @@ namespace Spall
     using Tensor2 = dealii::Tensor<2, 3, double>;
 
     /**
+     * The Cauchy stress sigma = P F^T / det F of the first Piola-Kirchhoff
+     * stress @p P at the deformation gradient @p F. Units: those of P (Pa).
+     */
+    inline Tensor2
+    cauchy_stress(const Tensor2 &P, const Tensor2 &F)
+    {
+      return P * dealii::transpose(F) / dealii::determinant(F);
+    }
+
+    /**
      * A contiguous batch of material points updated in one call. Batching
      * keeps the virtual dispatch out of the per-point loop and lets a model
      * vectorise.

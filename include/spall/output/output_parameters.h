@@ -18,6 +18,7 @@ namespace Spall
       double                             output_interval  = 0;
       unsigned int                       statistics_every = 10;
       bool                               write_particles  = true;
+      bool                               write_fe_mesh    = true;
       bool                               test_mode        = false;
       std::vector<std::array<double, 3>> probe_points;
 

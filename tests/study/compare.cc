@@ -3,7 +3,7 @@
 // interpolated linearly between the samples of probes.csv.
 #include <gtest/gtest.h>
 
-#include <spall/time/compare.h>
+#include <spall/study/compare.h>
 
 #include <cmath>
 #include <limits>

@@ -1,12 +1,12 @@
-#ifndef spall_time_boundary_conditions_h
-#define spall_time_boundary_conditions_h
+#ifndef spall_constraints_boundary_conditions_h
+#define spall_constraints_boundary_conditions_h
 
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <spall/base/config.h>
 #include <spall/base/idealization.h>
-#include <spall/time/velocity_constraints.h>
+#include <spall/constraints/velocity_constraints.h>
 
 #include <memory>
 #include <set>
@@ -15,7 +15,7 @@
 
 namespace Spall
 {
-  namespace Time
+  namespace Constraints
   {
     /**
      * Parameters of subsections "Boundary conditions" and "Initial
@@ -132,7 +132,7 @@ namespace Spall
       /** Nodal load of a unit pressure. Units: m^2 (N per Pa). */
       std::vector<std::pair<index_type, dealii::Tensor<1, dim>>> unit_load;
     };
-  } // namespace Time
+  } // namespace Constraints
 } // namespace Spall
 
 #endif

@@ -1,7 +1,7 @@
-#ifndef spall_time_compare_h
-#define spall_time_compare_h
+#ifndef spall_study_compare_h
+#define spall_study_compare_h
 
-#include <spall/time/run.h>
+#include <spall/run/run.h>
 
 #include <iosfwd>
 #include <string>

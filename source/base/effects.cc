@@ -1,8 +1,8 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
 
+#include <spall/base/effects.h>
 #include <spall/base/input_error.h>
-#include <spall/scene/effects.h>
 
 #include <cctype>
 #include <stdexcept>

@@ -1,7 +1,7 @@
 #include <deal.II/base/utilities.h>
 
 #include <spall/base/input_error.h>
-#include <spall/time/boundary_conditions.h>
+#include <spall/constraints/boundary_conditions.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +13,7 @@
 
 namespace Spall
 {
-  namespace Time
+  namespace Constraints
   {
     void
     BoundaryConditionParameters::declare_parameters(
@@ -454,5 +454,5 @@ namespace Spall
 #define INSTANTIATE(dim) template class BoundaryConditions<dim>;
     SPALL_INSTANTIATE(INSTANTIATE)
 #undef INSTANTIATE
-  } // namespace Time
+  } // namespace Constraints
 } // namespace Spall

@@ -1,4 +1,4 @@
-#include <spall/time/velocity_constraints.h>
+#include <spall/constraints/velocity_constraints.h>
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -10,7 +10,7 @@
 
 namespace Spall
 {
-  namespace Time
+  namespace Constraints
   {
     template <int dim>
     struct VelocityConstraints<dim>::Factorization
@@ -186,5 +186,5 @@ namespace Spall
 #define INSTANTIATE(dim) template class VelocityConstraints<dim>;
     SPALL_INSTANTIATE(INSTANTIATE)
 #undef INSTANTIATE
-  } // namespace Time
+  } // namespace Constraints
 } // namespace Spall

@@ -1,5 +1,5 @@
-#ifndef spall_scene_effects_h
-#define spall_scene_effects_h
+#ifndef spall_base_effects_h
+#define spall_base_effects_h
 
 #include <deal.II/base/tensor.h>
 

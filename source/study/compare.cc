@@ -5,7 +5,7 @@
 #include <spall/output/atomic_file.h>
 #include <spall/output/output_parameters.h>
 #include <spall/output/python_plot.h>
-#include <spall/time/compare.h>
+#include <spall/study/compare.h>
 
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
@@ -547,7 +547,8 @@ namespace Spall
         for (std::size_t i = 0; i < table.runs.size(); ++i)
           out << (i > 0 ? "," : "") << " " << table.runs[i].discretization
               << " " << md_cell(table.figures[i].output_time, "%.3g") << " s";
-        out << " (`--set \"Output/Write particles=false\"` times the "
+        out << " (`--set \"Output/Write particles=false\" --set \"Output/Write "
+               "FE mesh=false\"` times the "
                "computation alone).\n"
             << "- peak memory: peak resident set size of the run, 1 MB = "
                "10^6 bytes";

@@ -1,5 +1,5 @@
-#ifndef spall_time_velocity_constraints_h
-#define spall_time_velocity_constraints_h
+#ifndef spall_constraints_velocity_constraints_h
+#define spall_constraints_velocity_constraints_h
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/point.h>
@@ -12,7 +12,7 @@
 
 namespace Spall
 {
-  namespace Time
+  namespace Constraints
   {
     /**
      * Linear constraints on nodal velocities, sum_J C_rJ v_J[c_r] = g_r(t),
@@ -105,7 +105,7 @@ namespace Spall
       struct Factorization;
       std::vector<std::unique_ptr<Factorization>> factorization;
     };
-  } // namespace Time
+  } // namespace Constraints
 } // namespace Spall
 
 #endif

@@ -1,5 +1,5 @@
-#ifndef spall_time_run_h
-#define spall_time_run_h
+#ifndef spall_run_run_h
+#define spall_run_run_h
 
 #include <spall/scene/scene.h>
 

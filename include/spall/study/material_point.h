@@ -1,5 +1,5 @@
-#ifndef spall_material_point_test_h
-#define spall_material_point_test_h
+#ifndef spall_study_material_point_h
+#define spall_study_material_point_h
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -10,7 +10,7 @@
 
 namespace Spall
 {
-  namespace Material
+  namespace Study
   {
     /**
      * Declare every entry of a `spall material-point` parameter file:
@@ -55,7 +55,7 @@ namespace Spall
     PointTestResult run_point_test(const ParameterFile &file,
                                    std::ostream        &out,
                                    std::ostream        &err);
-  } // namespace Material
+  } // namespace Study
 } // namespace Spall
 
 #endif

@@ -1,10 +1,10 @@
+#include <spall/base/effects.h>
 #include <spall/base/input_error.h>
 #include <spall/material/interface.h>
 #include <spall/material/point_path.h>
-#include <spall/material/point_test.h>
 #include <spall/output/atomic_file.h>
 #include <spall/output/python_plot.h>
-#include <spall/scene/effects.h>
+#include <spall/study/material_point.h>
 
 #include <algorithm>
 #include <cmath>
@@ -20,8 +20,10 @@
 
 namespace Spall
 {
-  namespace Material
+  namespace Study
   {
+    using namespace Material;
+
     namespace
     {
       /** One table: a header of "name [unit]" cells and rows of numbers. */
@@ -323,5 +325,5 @@ namespace Spall
             << "\n";
       return result;
     }
-  } // namespace Material
+  } // namespace Study
 } // namespace Spall

@@ -1,0 +1,254 @@
+#ifndef spall_model_model_h
+#define spall_model_model_h
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <spall/base/config.h>
+#include <spall/base/idealization.h>
+#include <spall/constraints/boundary_conditions.h>
+#include <spall/constraints/velocity_constraints.h>
+#include <spall/coupling/conversion.h>
+#include <spall/efg/particle_generator.h>
+#include <spall/efg/subdomain.h>
+#include <spall/fe/subdomain.h>
+#include <spall/material/interface.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace dealii
+{
+  template <int dim, int spacedim>
+  class Triangulation;
+}
+
+namespace Spall
+{
+  /** How a scene is discretised (top-level entry "Discretization"). */
+  enum class Discretization
+  {
+    /** EFG particles everywhere. */
+    efg,
+    /** Finite elements everywhere. */
+    fe,
+    /** FE far field, EFG zone, bridging-domain overlap (doc/coupling.md). */
+    coupled
+  };
+
+  /** The discretisation named @p name; throws InputError otherwise. */
+  Discretization parse_discretization(const std::string &name);
+  std::string    to_string(const Discretization discretization);
+
+  /**
+   * What a Model is built from: the parsed parameters of the subsystems it
+   * owns (geometry, particles, coupling, boundary and initial conditions).
+   */
+  struct ModelParameters
+  {
+    Discretization                           discretization;
+    Idealization                             idealization;
+    EFG::GeometryParameters                  geometry;
+    EFG::Parameters                          efg;
+    Coupling::Parameters                     coupling;
+    Constraints::BoundaryConditionParameters boundary_conditions;
+    /** Directory of the scene file, for relative mesh paths. */
+    std::string scene_directory;
+
+    /**
+     * Parse the entries of a scene of dimension @p dim (its discretisation
+     * named @p discretization, its file in @p scene_directory), in the
+     * order geometry, EFG, coupling (coupled only), boundary conditions.
+     * Throws InputError naming the first entry that is wrong.
+     */
+    void parse_parameters(dealii::ParameterHandler &prm,
+                          const unsigned int        dim,
+                          const std::string        &discretization,
+                          const std::string        &scene_directory);
+  };
+
+  /**
+   * The discretised body as the explicit loop sees it: one set of nodes,
+   * the locally owned FE vertices first and the particles after them,
+   * with lumped masses, internal forces, and the velocity constraints of
+   * the boundary conditions and of the bridging-domain coupling (the ties
+   * of Coupling::add_ties()). Each coupling row sums to zero (partitions of
+   * unity), so the constraint forces conserve linear momentum.
+   *
+   * The model owns its subdomains; they do not know of each other, nor that
+   * they are coupled: the model joins them through their node offsets.
+   *
+   * Under MPI only Discretization = fe is distributed; efg and coupled
+   * refuse to start on several ranks.
+   *
+   * Implemented in source/model/model.cc, its VTU output in
+   * source/model/output.cc.
+   */
+  template <int dim>
+  class Model
+  {
+  public:
+    using Vector = std::vector<dealii::Tensor<1, dim>>;
+
+    Model(const ModelParameters     &parameters,
+          const Material::Interface &material,
+          const MPI_Comm             communicator);
+    ~Model();
+
+    /**
+     * Build meshes, particles, weights, constraints, initial velocity.
+     * Throws InputError.
+     */
+    void setup();
+
+    /** Nodes on this rank: FE nodes, then particles. */
+    unsigned int
+    n_nodes() const
+    {
+      return n_fe_nodes + n_particles();
+    }
+    /** Locally owned FE nodes (the first n_fe_nodes nodes). */
+    unsigned int n_fe_nodes = 0;
+    /** Particles (the last n_particles() nodes). */
+    unsigned int n_particles() const;
+    /** FE cells over all ranks. */
+    std::size_t n_fe_cells() const;
+    /** Overlap-band cells (covered twice). */
+    unsigned int n_band_cells() const;
+
+    /** Nodal displacement and velocity parameters. */
+    Vector displacement, velocity;
+
+    const std::vector<double> &
+    mass() const
+    {
+      return lumped_mass;
+    }
+
+    /** Reference position of each node. */
+    const std::vector<dealii::Point<dim>> &
+    node_positions() const
+    {
+      return positions;
+    }
+
+    /**
+     * Internal force for the current displacement after a material update
+     * over @p dt (state unchanged with @p probe). Returns the
+     * stabilisation energy. Collective.
+     */
+    double
+    compute_forces(const double dt, Vector &force, const bool probe = false);
+
+    /** Largest eigenvalue of M^-1 K by power iteration. Collective. */
+    double max_eigenvalue_estimate(const unsigned int iterations);
+
+    /** Largest material wave speed. Collective. */
+    double max_wave_speed() const;
+
+    /** Velocity constraints (boundary conditions and coupling). */
+    const Constraints::VelocityConstraints<dim> &
+    constraints() const
+    {
+      return velocity_constraints;
+    }
+    unsigned int n_coupling_constraints = 0;
+
+    const Constraints::BoundaryConditions<dim> &
+    boundary_conditions() const
+    {
+      return *conditions;
+    }
+
+    /** A description of node @p i for messages. */
+    std::string describe_node(const unsigned int i) const;
+
+    /** Physical volume of the body (FE outside the band plus particles
+     * weighted by 1 - alpha, plus FE band weighted by alpha). */
+    double total_volume() const;
+
+    /**
+     * Energy dissipated by the material in the whole body (FE and
+     * particles, weighted as the internal force weights them), from the
+     * state variable that Material::Interface::dissipated_energy_index()
+     * names; 0 if there is none. Collective. Units: J.
+     */
+    double dissipated_energy() const;
+
+    /** A one-line description for the start-up output. */
+    std::string description() const;
+
+    /**
+     * Write the output of one time level into @p directory: the FE mesh
+     * (fe-NNNNN.pvtu) if @p fe_mesh and the particles (particles-NNNNN.vtu)
+     * if @p particles; returns the files written, for the .pvd record, as
+     * (file, part). Implemented in source/model/output.cc.
+     */
+    std::vector<std::pair<std::string, unsigned int>>
+    write_output(const std::string &directory,
+                 const unsigned int number,
+                 const bool         fe_mesh,
+                 const bool         particles);
+
+    /** The particles, or nullptr (Discretization = fe). */
+    const EFG::Subdomain<dim> *
+    efg() const
+    {
+      return particle_domain.get();
+    }
+    /** The FE far field, or nullptr (Discretization = efg). */
+    const FE::Subdomain<dim> *
+    fe() const
+    {
+      return fe_domain.get();
+    }
+
+    /** Number of MPI ranks. */
+    unsigned int n_ranks() const;
+
+    /** The communicator the model lives on. */
+    MPI_Comm
+    get_communicator() const
+    {
+      return communicator;
+    }
+
+  private:
+    /** Refuse efg and coupled on several ranks. */
+    void check_ranks() const;
+    /** The hexahedral mesh of the geometry (fe and coupled). */
+    void create_fe_mesh(dealii::Triangulation<dim, dim> &mesh) const;
+    /**
+     * The particles (efg: the geometry; coupled: the converted zone) and
+     * the FE subdomain (fe: the mesh; coupled: the far field and band, with
+     * the energy weights of both sides).
+     */
+    void create_subdomains(const dealii::Triangulation<dim, dim> &mesh);
+    /** The one node set: positions, masses, spacings, zero u and v. */
+    void assemble_nodes();
+    /** Boundary conditions on both sides, then the coupling ties. */
+    void create_constraints();
+    /** The particle slices of u and v into the EFG subdomain. */
+    void copy_particle_slices();
+
+    const ModelParameters      parameters;
+    const Material::Interface &material;
+    const MPI_Comm             communicator;
+
+    std::unique_ptr<FE::Subdomain<dim>>        fe_domain;
+    std::unique_ptr<EFG::Subdomain<dim>>       particle_domain;
+    std::unique_ptr<Coupling::Conversion<dim>> conversion;
+    std::vector<std::unique_ptr<Constraints::BoundarySource<dim>>> sources;
+    std::unique_ptr<Constraints::BoundaryConditions<dim>>          conditions;
+    Constraints::VelocityConstraints<dim> velocity_constraints;
+
+    std::vector<double>             lumped_mass;
+    std::vector<dealii::Point<dim>> positions;
+    std::vector<double>             spacing;
+  };
+} // namespace Spall
+
+#endif

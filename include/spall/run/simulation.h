@@ -1,0 +1,101 @@
+#ifndef spall_run_simulation_h
+#define spall_run_simulation_h
+
+#include <deal.II/base/timer.h>
+
+#include <spall/base/effects.h>
+#include <spall/material/interface.h>
+#include <spall/model/model.h>
+#include <spall/model/probes.h>
+#include <spall/output/output_parameters.h>
+#include <spall/output/progress.h>
+#include <spall/output/statistics_file.h>
+#include <spall/output/vtu_writer.h>
+#include <spall/run/run.h>
+#include <spall/scene/scene.h>
+#include <spall/time/central_difference.h>
+#include <spall/time/time_parameters.h>
+
+#include <chrono>
+#include <iosfwd>
+#include <memory>
+#include <string>
+
+namespace Spall
+{
+  /**
+   * One run of a scene of dimension dim: the scene's parameters, the model
+   * they describe, its explicit loop and the outputs (the data path
+   * scene -> model -> loop -> outputs of doc/architecture.md).
+   *
+   * Implemented in source/run/run.cc (set-up and the loop) and
+   * source/run/postprocess.cc (statistics, probes, VTU, summary).
+   */
+  template <int dim>
+  class Simulation
+  {
+  public:
+    Simulation(const Scene &scene, std::ostream &out);
+
+    /**
+     * Parse the scene, build the model and choose the time step; throws
+     * InputError (before anything is written).
+     */
+    void setup();
+
+    /** The time loop, writing output. */
+    RunResult run();
+
+  private:
+    // Set-up, in run.cc.
+    /** Every subsystem's entries, in the order the scene lists them. */
+    void parse_parameters();
+    /** The model and its probes, with the start-up lines. */
+    void create_model();
+
+    // Outputs, in postprocess.cc.
+    /** The output directory, the input copy, statistics and probe files. */
+    void start_output();
+    /** The statistics row and, at the output interval, the VTU files. */
+    void postprocess(const bool last);
+    /** One row of statistics.csv (and of probes.csv). */
+    void write_statistics();
+    /** The VTU files of time @p t and the .pvd record. */
+    void write_output(const double t);
+    /** summary.json. */
+    void write_summary(const std::string &status, const std::string &message);
+
+    const Scene  &scene;
+    std::ostream &out;
+
+    Effects                                       effects;
+    Time::Parameters                              time_parameters;
+    Output::Parameters                            output_parameters;
+    ModelParameters                               model_parameters;
+    std::unique_ptr<Material::Interface>          material;
+    std::string                                   material_name;
+    std::unique_ptr<Model<dim>>                   model;
+    std::unique_ptr<Probes<dim>>                  probes;
+    dealii::Tensor<1, dim>                        gravity;
+    std::unique_ptr<Time::CentralDifference<dim>> integrator;
+    /** Rank 0 writes the files that are not per rank. */
+    const bool root;
+
+    dealii::TimerOutput                   timer;
+    std::chrono::steady_clock::time_point start_time;
+    /**
+     * Whether the peak memory is this run's (the high-water mark was reset
+     * when it started) or the process's so far.
+     */
+    bool peak_memory_of_run = false;
+
+    // Output state.
+    std::string                             directory;
+    Output::PVDRecord                       pvd;
+    unsigned int                            n_outputs   = 0;
+    double                                  next_output = 0;
+    std::unique_ptr<Output::StatisticsFile> statistics, probe_file;
+  };
+} // namespace Spall
+
+#endif

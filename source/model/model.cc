@@ -1,0 +1,527 @@
+#include <deal.II/base/utilities.h>
+
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/tria.h>
+
+#include <spall/base/input_error.h>
+#include <spall/base/point_string.h>
+#include <spall/coupling/ties.h>
+#include <spall/efg/lattice_particles.h>
+#include <spall/mesh/triangulation.h>
+#include <spall/model/boundary_sources.h>
+#include <spall/model/model.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+namespace Spall
+{
+  Discretization
+  parse_discretization(const std::string &name)
+  {
+    if (name == "efg")
+      return Discretization::efg;
+    if (name == "fe")
+      return Discretization::fe;
+    if (name == "coupled")
+      return Discretization::coupled;
+    throw InputError("Discretization",
+                     "unknown discretisation '" + name +
+                       "'; allowed: efg, fe, coupled");
+  }
+
+
+
+  std::string
+  to_string(const Discretization discretization)
+  {
+    switch (discretization)
+      {
+        case Discretization::efg:
+          return "efg";
+        case Discretization::fe:
+          return "fe";
+        default:
+          return "coupled";
+      }
+  }
+
+
+
+  void
+  ModelParameters::parse_parameters(dealii::ParameterHandler &prm,
+                                    const unsigned int        dim,
+                                    const std::string &discretization_name,
+                                    const std::string &directory)
+  {
+    idealization    = (dim == 3 ? Idealization::three_dimensional
+                       : prm.get("Two-dimensional model") == "axisymmetric"
+                         ? Idealization::axisymmetric
+                         : Idealization::plane_strain);
+    scene_directory = directory;
+    geometry.parse_parameters(prm, dim, scene_directory);
+    efg.parse_parameters(prm);
+    discretization = parse_discretization(discretization_name);
+    if (discretization == Discretization::coupled)
+      coupling.parse_parameters(prm, dim);
+    boundary_conditions.parse_parameters(prm, dim);
+  }
+
+
+
+  template <int dim>
+  Model<dim>::Model(const ModelParameters     &parameters,
+                    const Material::Interface &material,
+                    const MPI_Comm             communicator)
+    : parameters(parameters)
+    , material(material)
+    , communicator(communicator)
+  {}
+
+
+
+  template <int dim>
+  Model<dim>::~Model() = default;
+
+
+
+  template <int dim>
+  unsigned int
+  Model<dim>::n_ranks() const
+  {
+    return dealii::Utilities::MPI::n_mpi_processes(communicator);
+  }
+
+
+
+  template <int dim>
+  void
+  Model<dim>::setup()
+  {
+    check_ranks();
+    dealii::Triangulation<dim> mesh;
+    if (parameters.discretization != Discretization::efg)
+      create_fe_mesh(mesh);
+    create_subdomains(mesh);
+    assemble_nodes();
+    create_constraints();
+
+    const unsigned int n = n_nodes();
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int d = 0; d < dim; ++d)
+        velocity[i][d] = conditions->initial_velocity(positions[i], d);
+    if (particle_domain)
+      particle_domain->release_cell_faces();
+  }
+
+
+
+  template <int dim>
+  void
+  Model<dim>::check_ranks() const
+  {
+    const auto mode = parameters.discretization;
+    if (mode != Discretization::fe && n_ranks() > 1)
+      throw InputError("Discretization",
+                       "Discretization = " + to_string(mode) +
+                         " runs on one MPI rank only for now (the "
+                         "particles are not distributed), but " +
+                         std::to_string(n_ranks()) +
+                         " ranks were started; run it without mpirun, or "
+                         "use Discretization = fe to run on several ranks");
+  }
+
+
+
+  template <int dim>
+  void
+  Model<dim>::create_fe_mesh(dealii::Triangulation<dim> &mesh) const
+  {
+    const auto &geometry = parameters.geometry;
+    using Region         = EFG::GeometryParameters::Region;
+    if (geometry.region == Region::box)
+      {
+        dealii::Point<dim> lower, upper;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            lower[d] = geometry.lower_corner[d];
+            upper[d] = geometry.upper_corner[d];
+          }
+        const auto n =
+          EFG::lattice_subdivisions<dim>(lower, upper, geometry.spacing);
+        dealii::GridGenerator::subdivided_hyper_rectangle(
+          mesh,
+          std::vector<unsigned int>(n.begin(), n.end()),
+          lower,
+          upper,
+          true);
+      }
+    else if (geometry.region == Region::mesh)
+      {
+        try
+          {
+            Mesh::create_triangulation<dim>(geometry.mesh_file,
+                                            geometry.mesh_size,
+                                            mesh);
+          }
+        catch (const InputError &)
+          {
+            throw;
+          }
+        catch (const std::exception &e)
+          {
+            throw InputError("Geometry/Mesh/File name", e.what());
+          }
+      }
+    else
+      throw InputError("Geometry/Region",
+                       "Discretization = " +
+                         to_string(parameters.discretization) +
+                         " needs Region = box or mesh (the FE far "
+                         "field is meshed with hexahedra); mesh the "
+                         "cylinder with gmsh and use Region = mesh");
+  }
+
+
+
+  template <int dim>
+  void
+  Model<dim>::create_subdomains(const dealii::Triangulation<dim> &mesh)
+  {
+    const auto &efg  = parameters.efg;
+    const auto  mode = parameters.discretization;
+    if (mode == Discretization::efg)
+      particle_domain = std::make_unique<EFG::Subdomain<dim>>(
+        efg,
+        parameters.idealization,
+        material,
+        EFG::make_particle_cloud<dim>(parameters.geometry,
+                                      parameters.idealization,
+                                      efg.face_quadrature_points));
+    else if (mode == Discretization::coupled)
+      {
+        conversion = std::make_unique<Coupling::Conversion<dim>>(
+          Coupling::convert_zone(mesh,
+                                 parameters.coupling,
+                                 2 * efg.dilation,
+                                 efg.face_quadrature_points));
+        if (conversion->fe_mesh->n_active_cells() == 0)
+          throw InputError("Coupling/Zone shape",
+                           "the EFG zone covers the whole body; use "
+                           "Discretization = efg");
+        particle_domain =
+          std::make_unique<EFG::Subdomain<dim>>(efg,
+                                                parameters.idealization,
+                                                material,
+                                                std::move(
+                                                  conversion->particles));
+      }
+    if (particle_domain)
+      particle_domain->setup();
+    if (mode == Discretization::efg)
+      return;
+
+    fe_domain = std::make_unique<FE::Subdomain<dim>>(parameters.idealization,
+                                                     material,
+                                                     communicator);
+    if (conversion)
+      {
+        const Coupling::Conversion<dim> *c = conversion.get();
+        fe_domain->setup(*conversion->fe_mesh,
+                         [c](const dealii::Point<dim> &x) {
+                           return c->fe_weight(x);
+                         });
+        // The subdomain sorted its particles (Morton order).
+        std::vector<double> weight(particle_domain->n_particles());
+        const auto         &order = particle_domain->original_index();
+        for (unsigned int i = 0; i < weight.size(); ++i)
+          weight[i] = 1.0 - conversion->particle_fe_weight[order[i]];
+        particle_domain->set_energy_weight(weight);
+      }
+    else
+      fe_domain->setup(mesh);
+    n_fe_nodes = fe_domain->n_nodes();
+  }
+
+
+
+  template <int dim>
+  void
+  Model<dim>::assemble_nodes()
+  {
+    const unsigned int n = n_nodes();
+    positions.clear();
+    lumped_mass.clear();
+    spacing.clear();
+    if (fe_domain)
+      {
+        positions   = fe_domain->node_positions();
+        lumped_mass = fe_domain->mass();
+        spacing     = fe_domain->node_spacing();
+      }
+    if (particle_domain)
+      {
+        const auto &cloud = particle_domain->particles();
+        positions.insert(positions.end(),
+                         cloud.position.begin(),
+                         cloud.position.end());
+        lumped_mass.insert(lumped_mass.end(),
+                           particle_domain->mass().begin(),
+                           particle_domain->mass().end());
+        spacing.insert(spacing.end(),
+                       cloud.spacing.begin(),
+                       cloud.spacing.end());
+      }
+    displacement.assign(n, dealii::Tensor<1, dim>());
+    velocity.assign(n, dealii::Tensor<1, dim>());
+  }
+
+
+
+  template <int dim>
+  void
+  Model<dim>::create_constraints()
+  {
+    sources.clear();
+    std::vector<const Constraints::BoundarySource<dim> *> source_pointers;
+    if (fe_domain)
+      sources.push_back(std::make_unique<MeshBoundary<dim>>(*fe_domain));
+    if (particle_domain)
+      sources.push_back(std::make_unique<ParticleBoundary<dim>>(
+        *particle_domain, parameters.idealization, n_fe_nodes));
+    for (const auto &s : sources)
+      source_pointers.push_back(s.get());
+    conditions = std::make_unique<Constraints::BoundaryConditions<dim>>(
+      parameters.boundary_conditions, source_pointers);
+    velocity_constraints = Constraints::VelocityConstraints<dim>();
+    conditions->add_constraints(velocity_constraints);
+
+    n_coupling_constraints = 0;
+    if (conversion)
+      n_coupling_constraints = Coupling::add_ties(*conversion,
+                                                  *fe_domain,
+                                                  *particle_domain,
+                                                  n_fe_nodes,
+                                                  velocity_constraints);
+    try
+      {
+        velocity_constraints.initialize(lumped_mass);
+      }
+    catch (const std::runtime_error &e)
+      {
+        throw InputError("Boundary conditions", e.what());
+      }
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  Model<dim>::n_particles() const
+  {
+    return particle_domain ? particle_domain->n_particles() : 0;
+  }
+
+
+
+  template <int dim>
+  std::size_t
+  Model<dim>::n_fe_cells() const
+  {
+    return fe_domain ? fe_domain->n_global_cells() : 0;
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  Model<dim>::n_band_cells() const
+  {
+    return conversion ? conversion->n_band_cells : 0;
+  }
+
+
+
+  template <int dim>
+  double
+  Model<dim>::compute_forces(const double dt, Vector &force, const bool probe)
+  {
+    force.resize(n_nodes());
+    if (fe_domain)
+      fe_domain->compute_forces(displacement.data(), dt, force.data(), probe);
+    if (particle_domain)
+      return particle_domain->compute_forces(displacement.data() + n_fe_nodes,
+                                             dt,
+                                             force.data() + n_fe_nodes,
+                                             probe);
+    return 0;
+  }
+
+
+
+  template <int dim>
+  double
+  Model<dim>::max_eigenvalue_estimate(const unsigned int iterations)
+  {
+    using dealii::Utilities::MPI::max;
+    using dealii::Utilities::MPI::min;
+    using dealii::Utilities::MPI::sum;
+    const unsigned int n = n_nodes();
+    // Start from a checkerboard on the node spacing (close to the highest
+    // mode of a lattice) in every component: FE vertices sit on the
+    // lattice points, particles at the cell centres.
+    Vector z(n);
+    double h_min = std::numeric_limits<double>::max();
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        long parity = 0;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            const double s = positions[i][d] / spacing[i];
+            parity +=
+              i < n_fe_nodes ? std::lround(s) : std::lround(std::floor(s));
+          }
+        // The perturbation depends on the position only, so that the
+        // estimate does not depend on the numbering (nor on the ranks).
+        double phase = 1.0;
+        for (unsigned int d = 0; d < dim; ++d)
+          phase += (7.1 + 3.3 * d) * positions[i][d] / spacing[i];
+        for (unsigned int d = 0; d < dim; ++d)
+          z[i][d] = ((parity + d) % 2 == 0 ? 1.0 : -1.0) *
+                    (1.0 + 0.1 * std::sin(phase + d));
+        h_min = std::min(h_min, spacing[i]);
+      }
+    h_min = min(h_min, communicator);
+
+    const Vector u0 = displacement;
+    Vector       f0, f1;
+    compute_forces(0.0, f0, true);
+    double lambda = 0;
+    for (unsigned int it = 0; it < iterations; ++it)
+      {
+        double zmax = 0;
+        for (const auto &zi : z)
+          zmax = std::max(zmax, zi.norm());
+        zmax                 = max(zmax, communicator);
+        const double epsilon = 1e-7 * h_min / zmax;
+        for (unsigned int i = 0; i < n; ++i)
+          displacement[i] = u0[i] + epsilon * z[i];
+        compute_forces(0.0, f1, true);
+        double zKz = 0, zMz = 0, norm = 0;
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            const dealii::Tensor<1, dim> Kz = -(f1[i] - f0[i]) / epsilon;
+            zKz += z[i] * Kz;
+            zMz += lumped_mass[i] * z[i].norm_square();
+            z[i] = Kz / lumped_mass[i];
+            norm = std::max(norm, z[i].norm());
+          }
+        zKz  = sum(zKz, communicator);
+        zMz  = sum(zMz, communicator);
+        norm = max(norm, communicator);
+        if (zMz > 0)
+          lambda = std::max(lambda, zKz / zMz);
+        if (!(norm > 0))
+          break;
+        for (auto &zi : z)
+          zi /= norm;
+      }
+    displacement = u0;
+    return lambda;
+  }
+
+
+
+  template <int dim>
+  double
+  Model<dim>::max_wave_speed() const
+  {
+    double c = 0;
+    if (fe_domain)
+      c = fe_domain->max_wave_speed();
+    if (particle_domain)
+      c = std::max(c, particle_domain->max_wave_speed());
+    return c;
+  }
+
+
+
+  template <int dim>
+  std::string
+  Model<dim>::describe_node(const unsigned int i) const
+  {
+    if (i < n_fe_nodes)
+      return "FE node at " + point_string(positions[i]);
+    return "particle " + std::to_string(i - n_fe_nodes) +
+           " (reference position " + point_string(positions[i]) + ")";
+  }
+
+
+
+  template <int dim>
+  double
+  Model<dim>::total_volume() const
+  {
+    double volume = fe_domain ? fe_domain->total_volume() : 0.0;
+    if (particle_domain)
+      {
+        const auto &cloud = particle_domain->particles();
+        for (unsigned int i = 0; i < cloud.n_particles(); ++i)
+          if (!conversion || !(conversion->zone->depth(cloud.position[i]) <
+                               conversion->overlap_width))
+            volume += particle_domain->volume()[i];
+      }
+    return volume;
+  }
+
+
+
+  template <int dim>
+  double
+  Model<dim>::dissipated_energy() const
+  {
+    const int index = material.dissipated_energy_index();
+    if (index < 0)
+      return 0.0;
+    double energy = fe_domain ? fe_domain->integrate_state(index) : 0.0;
+    if (particle_domain)
+      energy += particle_domain->integrate_state(index);
+    return energy;
+  }
+
+
+
+  template <int dim>
+  std::string
+  Model<dim>::description() const
+  {
+    std::ostringstream s;
+    s << std::setprecision(3);
+    if (fe_domain)
+      s << "FE: " << fe_domain->n_global_cells() << " Q1 cells, "
+        << fe_domain->n_global_nodes() << " nodes"
+        << (n_ranks() > 1 ? " on " + std::to_string(n_ranks()) + " ranks"
+                          : std::string());
+    if (fe_domain && particle_domain)
+      s << "; ";
+    if (particle_domain)
+      s << "EFG: " << particle_domain->particles().description << ", "
+        << particle_domain->mean_neighbors() << " neighbours per particle";
+    if (conversion)
+      s << "; overlap band " << conversion->overlap_width << " m wide, "
+        << conversion->n_band_cells << " cells, " << n_coupling_constraints
+        << " coupling constraints";
+    s << "; volume " << total_volume() << " m^3, "
+      << velocity_constraints.n_constraints() << " velocity constraints";
+    return s.str();
+  }
+
+
+
+#define INSTANTIATE(dim) template class Model<dim>;
+  SPALL_INSTANTIATE(INSTANTIATE)
+#undef INSTANTIATE
+} // namespace Spall

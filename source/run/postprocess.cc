@@ -1,0 +1,264 @@
+// Simulation<dim>: what a run writes (statistics.csv, probes.csv, VTU/PVD,
+// summary.json).
+#include <deal.II/base/mpi.h>
+
+#include <spall/base/deterministic_sum.h>
+#include <spall/base/memory.h>
+#include <spall/output/atomic_file.h>
+#include <spall/output/summary_json.h>
+#include <spall/run/simulation.h>
+
+#include <tbb/global_control.h>
+
+#include <filesystem>
+
+namespace Spall
+{
+  template <int dim>
+  void
+  Simulation<dim>::start_output()
+  {
+    directory = output_parameters.directory;
+    if (root)
+      std::filesystem::create_directories(directory);
+    MPI_Barrier(MPI_COMM_WORLD);
+    if (root)
+      {
+        const std::string copy =
+          scene.name() == "<default scene>"
+            ? "default-scene.prm"
+            : std::filesystem::path(scene.name()).filename().string();
+        Output::write_atomically(directory + "/" + copy,
+                                 [&](std::ostream &o) { o << scene.text(); });
+        if (!scene.overrides().empty())
+          Output::write_atomically(directory + "/overrides.txt",
+                                   [&](std::ostream &o) {
+                                     for (const auto &s : scene.overrides())
+                                       o << "--set \"" << s << "\"\n";
+                                   });
+      }
+
+    std::vector<Output::StatisticsFile::Column> columns = {
+      {"time", "s", false},
+      {"step", "-", true},
+      {"dt", "s", false},
+      {"kinetic_energy", "J", false},
+      {"internal_energy", "J", false},
+      {"stabilization_energy", "J", false},
+      {"external_work", "J", false},
+      {"damping_work", "J", false},
+      {"energy_balance_error", "-", false},
+      {"max_velocity", "m/s", false},
+      {"max_displacement", "m", false}};
+    for (unsigned int d = 0; d < dim; ++d)
+      columns.push_back(
+        {std::string("momentum_") + char('x' + d), "kg m/s", false});
+    // Only for a model that tracks its dissipation: a column of zeros for
+    // the others would claim that they dissipate nothing.
+    if (material->dissipated_energy_index() >= 0)
+      columns.push_back({"dissipated_energy", "J", false});
+    if (root)
+      statistics =
+        std::make_unique<Output::StatisticsFile>(directory + "/statistics.csv",
+                                                 columns);
+
+    if (probes->size() > 0 && root)
+      {
+        std::vector<Output::StatisticsFile::Column> probe_columns = {
+          {"time", "s", false}};
+        for (unsigned int p = 0; p < probes->size(); ++p)
+          {
+            const std::string prefix = "p" + std::to_string(p) + "_";
+            for (const char *q : {"u", "v"})
+              for (unsigned int d = 0; d < dim; ++d)
+                probe_columns.push_back({prefix + q + char('x' + d),
+                                         q[0] == 'u' ? "m" : "m/s",
+                                         false});
+            for (const char *s : {"sxx", "syy", "szz", "sxy", "syz", "sxz"})
+              probe_columns.push_back({prefix + s, "Pa", false});
+          }
+        probe_file =
+          std::make_unique<Output::StatisticsFile>(directory + "/probes.csv",
+                                                   probe_columns);
+      }
+    next_output = 0;
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::postprocess(const bool last)
+  {
+    const double t = integrator->clock().t;
+    if (integrator->clock().step % output_parameters.statistics_every == 0 ||
+        last)
+      write_statistics();
+    if (t >= next_output * (1 - 1e-12) || last)
+      {
+        write_output(t);
+        if (output_parameters.output_interval > 0)
+          while (next_output <= t * (1 + 1e-12))
+            next_output += output_parameters.output_interval;
+        else
+          next_output = 2 * time_parameters.end_time;
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::write_statistics()
+  {
+    // Statistics of time t; v holds the integer-step velocity only in the
+    // momentum column's sense of v^{n+1/2} (the difference is O(dt)).
+    const MPI_Comm     communicator = model->get_communicator();
+    const unsigned int n            = model->n_nodes();
+    const auto        &m            = model->mass();
+    const auto        &u            = model->displacement;
+    const auto        &v            = model->velocity;
+    const auto        &clock        = integrator->clock();
+    const auto        &e            = integrator->energies();
+    // Largest nodal velocity and displacement parameters (they show modes
+    // that the MLS interpolant smooths away, e.g. hourglass).
+    double vmax = 0, umax = 0;
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        vmax = std::max(vmax, v[i].norm());
+        umax = std::max(umax, u[i].norm());
+      }
+    vmax                    = dealii::Utilities::MPI::max(vmax, communicator);
+    umax                    = dealii::Utilities::MPI::max(umax, communicator);
+    std::vector<double> row = {clock.t,
+                               double(clock.step),
+                               clock.dt,
+                               e.kinetic,
+                               e.internal(),
+                               e.stabilization,
+                               e.external_work,
+                               e.damping_work,
+                               e.error,
+                               vmax,
+                               umax};
+    for (unsigned int d = 0; d < dim; ++d)
+      row.push_back(deterministic_sum(
+        n, [&](const unsigned int i) { return m[i] * v[i][d]; }, communicator));
+    if (material->dissipated_energy_index() >= 0)
+      row.push_back(model->dissipated_energy());
+    if (statistics)
+      statistics->add_row(row);
+    if (probe_file)
+      {
+        std::vector<double> values = {clock.t};
+        const auto          p      = probes->values();
+        values.insert(values.end(), p.begin(), p.end());
+        probe_file->add_row(values);
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::write_output(const double time)
+  {
+    if (!output_parameters.write_particles && !output_parameters.write_fe_mesh)
+      return;
+    dealii::TimerOutput::Scope scope(timer, "output");
+    for (const auto &file :
+         model->write_output(directory,
+                             n_outputs,
+                             output_parameters.write_fe_mesh,
+                             output_parameters.write_particles))
+      pvd.add(time, file.first, file.second);
+    if (root)
+      pvd.write(directory + "/solution.pvd");
+    ++n_outputs;
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::write_summary(const std::string &status,
+                                 const std::string &message)
+  {
+    const auto        &clock = integrator->clock();
+    const auto        &e     = integrator->energies();
+    Output::JsonObject summary;
+    summary.set("status", status);
+    if (!message.empty())
+      summary.set("message", message);
+    summary.set("scene", scene.name());
+    summary.set("dimension", dim);
+    if (dim == 2)
+      summary.set("two_dimensional_model",
+                  to_string(model_parameters.idealization));
+    summary.set("discretization", scene.discretization());
+    summary.set("material_model", material_name);
+    summary.set("active_effects", effects.active());
+    summary.set("n_particles", model->n_particles());
+    summary.set("n_fe_cells", static_cast<double>(model->n_fe_cells()));
+    summary.set("n_band_cells", model->n_band_cells());
+    summary.set("n_constraints",
+                static_cast<unsigned int>(dealii::Utilities::MPI::sum(
+                  model->constraints().n_constraints(), MPI_COMM_WORLD)));
+    summary.set("n_coupling_constraints", model->n_coupling_constraints);
+    summary.set("n_mpi_ranks", model->n_ranks());
+    if (model->efg())
+      {
+        summary.set("neighbors_per_particle", model->efg()->mean_neighbors());
+        summary.set("bytes_per_particle", model->efg()->bytes_per_particle());
+      }
+    summary.set("volume", model->total_volume());
+    summary.set("n_steps", clock.step);
+    summary.set("simulated_time", clock.t);
+    summary.set("time_step", clock.dt);
+    summary.set("stable_time_step", integrator->stable_time_step);
+    summary.set("kinetic_energy", e.kinetic);
+    summary.set("internal_energy", e.internal());
+    summary.set("stabilization_energy", e.stabilization);
+    summary.set("external_work", e.external_work);
+    summary.set("damping_work", e.damping_work);
+    if (material->dissipated_energy_index() >= 0)
+      summary.set("dissipated_energy", model->dissipated_energy());
+    summary.set("energy_balance_error", e.error);
+    summary.set("max_energy_balance_error", e.max_error);
+    summary.set("n_threads",
+                static_cast<unsigned int>(tbb::global_control::active_value(
+                  tbb::global_control::max_allowed_parallelism)));
+    const double wall = std::chrono::duration<double>(
+                          std::chrono::steady_clock::now() - start_time)
+                          .count();
+    summary.set("wall_time", wall);
+    summary.set("peak_memory_bytes",
+                dealii::Utilities::MPI::sum(Memory::peak_resident_set_bytes(),
+                                            MPI_COMM_WORLD));
+    summary.set("peak_memory_scope", peak_memory_of_run ? "run" : "process");
+    Output::JsonObject timers;
+    for (const auto &entry :
+         timer.get_summary_data(dealii::TimerOutput::total_wall_time))
+      timers.set(entry.first, entry.second);
+    summary.set("timers", timers);
+    Output::JsonObject cpu_timers;
+    for (const auto &entry :
+         timer.get_summary_data(dealii::TimerOutput::total_cpu_time))
+      cpu_timers.set(entry.first, entry.second);
+    summary.set("cpu_timers", cpu_timers);
+    if (root)
+      summary.write(directory + "/summary.json");
+  }
+
+
+
+#define INSTANTIATE(dim)                                            \
+  template void Simulation<dim>::start_output();                    \
+  template void Simulation<dim>::postprocess(const bool);           \
+  template void Simulation<dim>::write_statistics();                \
+  template void Simulation<dim>::write_output(const double);        \
+  template void Simulation<dim>::write_summary(const std::string &, \
+                                               const std::string &);
+  SPALL_INSTANTIATE(INSTANTIATE)
+#undef INSTANTIATE
+} // namespace Spall

@@ -1,0 +1,240 @@
+#include <deal.II/base/mpi.h>
+
+#include <spall/base/input_error.h>
+#include <spall/base/memory.h>
+#include <spall/run/run.h>
+#include <spall/run/simulation.h>
+
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace Spall
+{
+  template <int dim>
+  Simulation<dim>::Simulation(const Scene &scene, std::ostream &out)
+    : scene(scene)
+    , out(out)
+    , root(dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+    // CPU times too: on a shared machine the wall time of a phase includes
+    // the time other processes held the cores, and a benchmark that
+    // compares two runs needs what the run itself spent.
+    , timer(out,
+            dealii::TimerOutput::never,
+            dealii::TimerOutput::cpu_and_wall_times)
+    , start_time(std::chrono::steady_clock::now())
+    , peak_memory_of_run(Memory::reset_peak_resident_set())
+  {}
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::parse_parameters()
+  {
+    dealii::ParameterHandler &prm = scene.prm;
+    effects.parse_parameters(prm);
+    for (const char *name :
+         {EffectName::contact, EffectName::friction, EffectName::cracking})
+      if (effects.is_on(name))
+        {
+          std::string entry = name;
+          entry[0]          = std::toupper(entry[0]);
+          throw InputError("Effects/" + entry,
+                           std::string("the effect '") + name +
+                             "' is not available yet in this version of "
+                             "Spall (no projectile or crack model); set it "
+                             "to false");
+        }
+    time_parameters.parse_parameters(prm);
+    output_parameters.parse_parameters(prm, dim);
+    const std::string scene_directory =
+      scene.name() == "<default scene>"
+        ? std::string()
+        : std::filesystem::path(scene.name()).parent_path().string();
+    model_parameters.parse_parameters(prm,
+                                      dim,
+                                      scene.discretization(),
+                                      scene_directory);
+    prm.enter_subsection("Material");
+    material_name = prm.get("Model name");
+    prm.leave_subsection();
+    try
+      {
+        material = Material::create_material_model(prm, effects);
+      }
+    catch (const InputError &)
+      {
+        throw;
+      }
+    catch (const std::exception &e)
+      {
+        throw InputError("Material/Model name", e.what());
+      }
+    if (effects.gravity)
+      for (unsigned int d = 0; d < dim; ++d)
+        gravity[d] = effects.gravity_acceleration[d];
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::create_model()
+  {
+    {
+      dealii::TimerOutput::Scope scope(timer, "discretization");
+      model = std::make_unique<Model<dim>>(model_parameters,
+                                           *material,
+                                           MPI_COMM_WORLD);
+      model->setup();
+    }
+    std::vector<dealii::Point<dim>> points;
+    for (const auto &x : output_parameters.probe_points)
+      {
+        dealii::Point<dim> p;
+        for (unsigned int d = 0; d < dim; ++d)
+          p[d] = x[d];
+        points.push_back(p);
+      }
+    probes = std::make_unique<Probes<dim>>(*model, points);
+    out << "  " << model->description() << "\n";
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::setup()
+  {
+    parse_parameters();
+    const Idealization idealization = model_parameters.idealization;
+    out << "Spall: " << scene.name() << "\n"
+        << "  model: " << dim << "D"
+        << (dim == 2 ? " " + to_string(idealization) : std::string())
+        << ", discretization " << scene.discretization() << ", material "
+        << material_name << "\n"
+        << "  " << effects.banner() << "\n";
+    create_model();
+
+    integrator = std::make_unique<Time::CentralDifference<dim>>(
+      *model, time_parameters, effects.gravity ? &gravity : nullptr, timer);
+    integrator->choose_time_step();
+    const double dt = integrator->clock().dt;
+    out << "  time step " << dt << " s (stable " << integrator->stable_time_step
+        << " s), "
+        << "about " << std::ceil(time_parameters.end_time / dt) << " steps to "
+        << time_parameters.end_time << " s\n";
+  }
+
+
+
+  template <int dim>
+  RunResult
+  Simulation<dim>::run()
+  {
+    start_output();
+    integrator->start();
+    std::unique_ptr<Output::Progress> progress;
+    if (!output_parameters.test_mode)
+      progress =
+        std::make_unique<Output::Progress>(time_parameters.end_time, out);
+
+    // One pass per time level t^n (DESIGN.md §6): the trial velocity to
+    // t^{n+1/2} and its constraint correction (a reaction force at t^n);
+    // then the energies of t^n are complete and checked, and written;
+    // then the displacement to t^{n+1} and the forces there.
+    Time::CentralDifference<dim> &loop          = *integrator;
+    const Time::Clock            &clock         = loop.clock();
+    std::string                   status        = "completed", message;
+    bool                          forces_failed = false;
+    while (true)
+      {
+        loop.begin_level();
+        loop.update_velocity();
+        loop.apply_constraints();
+        loop.complete_energies();
+        message = loop.guard();
+        if (!message.empty())
+          status = "failed";
+        else if (loop.at_end() && clock.step >= clock.max_steps &&
+                 clock.before_end_time())
+          {
+            status  = "step limit";
+            message = "stopped after Time/Maximum number of steps = " +
+                      std::to_string(clock.max_steps) + " steps";
+          }
+        const bool stop = loop.at_end() || status == "failed";
+        postprocess(stop);
+        if (stop)
+          break;
+
+        loop.advance();
+        try
+          {
+            loop.compute_forces();
+          }
+        catch (const std::runtime_error &e)
+          {
+            std::ostringstream t;
+            t << std::setprecision(4) << clock.t;
+            status  = "failed";
+            message = "at time " + t.str() + " s (step " +
+                      std::to_string(clock.step) + "): " + e.what();
+            forces_failed = true;
+            break;
+          }
+        loop.complete_step();
+        if (progress)
+          progress->update(clock.t, clock.step, loop.last_step());
+      }
+    if (progress)
+      progress->finish();
+    if (forces_failed)
+      {
+        // The forces could not be computed: keep the state that caused it
+        // for inspection.
+        write_statistics();
+        write_output(clock.t);
+      }
+
+    write_summary(status, message);
+    if (!output_parameters.test_mode)
+      timer.print_summary();
+    out << "  " << status << ": " << clock.step << " steps to t = " << clock.t
+        << " s, energy balance error " << loop.energies().error << "\n"
+        << "  output in " << std::filesystem::absolute(directory).string()
+        << "\n";
+    return {status, message, directory};
+  }
+
+
+
+  RunResult
+  run_scene(const Scene &scene, const bool validate_only, std::ostream &out)
+  {
+    auto go = [&](auto run) -> RunResult {
+      run->setup();
+      if (validate_only)
+        return {"validated", "", ""};
+      return run->run();
+    };
+    // Only rank 0 talks.
+    std::ostream  silent(nullptr);
+    std::ostream &talk =
+      dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0 ? out
+                                                                    : silent;
+    if (scene.dimension() == 2)
+      return go(std::make_unique<Simulation<2>>(scene, talk));
+    return go(std::make_unique<Simulation<3>>(scene, talk));
+  }
+
+
+
+#define INSTANTIATE(dim) template class Simulation<dim>;
+  SPALL_INSTANTIATE(INSTANTIATE)
+#undef INSTANTIATE
+} // namespace Spall

@@ -1,0 +1,256 @@
+#include <spall/base/deterministic_sum.h>
+#include <spall/base/input_error.h>
+#include <spall/time/central_difference.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace Spall
+{
+  namespace Time
+  {
+    template <int dim>
+    CentralDifference<dim>::CentralDifference(
+      Model<dim>                   &model,
+      const Parameters             &parameters,
+      const dealii::Tensor<1, dim> *gravity_acceleration,
+      dealii::TimerOutput          &timer)
+      : model(model)
+      , parameters(parameters)
+      , has_gravity(gravity_acceleration != nullptr)
+      , has_external(model.boundary_conditions().has_pressure() ||
+                     gravity_acceleration != nullptr)
+      , timer(timer)
+    {
+      if (has_gravity)
+        gravity = *gravity_acceleration;
+      time.end_time  = parameters.end_time;
+      time.max_steps = parameters.max_steps;
+    }
+
+
+
+    template <int dim>
+    void
+    CentralDifference<dim>::choose_time_step()
+    {
+      {
+        dealii::TimerOutput::Scope scope(timer, "stable time step");
+        lambda_max =
+          model.max_eigenvalue_estimate(parameters.eigenvalue_iterations);
+      }
+      if (!(lambda_max > 0) || !std::isfinite(lambda_max))
+        throw InputError("",
+                         "could not estimate the stable time step "
+                         "(largest eigenvalue " +
+                           std::to_string(lambda_max) + ")");
+      const double omega = std::sqrt(lambda_max);
+      const double xi    = parameters.mass_damping / (2 * omega);
+      stable_time_step   = 2 / omega * (std::sqrt(1 + xi * xi) - xi);
+      if (parameters.fixed_time_step > 0)
+        {
+          if (parameters.fixed_time_step > stable_time_step)
+            {
+              std::ostringstream message;
+              message << "the time step " << parameters.fixed_time_step
+                      << " s is above the stable time step " << stable_time_step
+                      << " s of this model (2/sqrt(lambda_max), lambda_max = "
+                      << lambda_max
+                      << " 1/s^2 by power iteration); use at most "
+                      << parameters.safety_factor * stable_time_step
+                      << " s, or leave it empty for the automatic step";
+              throw InputError("Time/Time step", message.str());
+            }
+          time.dt = parameters.fixed_time_step;
+        }
+      else
+        time.dt = parameters.safety_factor * stable_time_step;
+    }
+
+
+
+    template <int dim>
+    void
+    CentralDifference<dim>::external_force(const double t)
+    {
+      if (!has_external)
+        return;
+      const unsigned int n = model.n_nodes();
+      const auto        &m = model.mass();
+      f_ext.assign(n, dealii::Tensor<1, dim>());
+      model.boundary_conditions().add_pressure_load(t, f_ext);
+      if (has_gravity)
+        for (unsigned int i = 0; i < n; ++i)
+          f_ext[i] += m[i] * gravity;
+    }
+
+
+
+    template <int dim>
+    void
+    CentralDifference<dim>::start()
+    {
+      const unsigned int n = model.n_nodes();
+      const auto        &m = model.mass();
+      const auto        &v = model.velocity;
+      f_int.resize(n);
+      a.resize(n);
+      dv.resize(n);
+      {
+        dealii::TimerOutput::Scope scope(timer, "internal forces");
+        energy.stabilization = model.compute_forces(time.dt, f_int);
+      }
+      external_force(0);
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          a[i] = f_int[i];
+          if (has_external)
+            a[i] += f_ext[i];
+          a[i] /= m[i];
+        }
+      energy.kinetic = deterministic_sum(
+        n,
+        [&](const unsigned int i) { return 0.5 * m[i] * v[i].norm_square(); },
+        model.get_communicator());
+      energy.initial_energy = energy.kinetic;
+      dt_0                  = time.dt;
+      wave_speed_0          = model.max_wave_speed();
+    }
+
+
+
+    template <int dim>
+    void
+    CentralDifference<dim>::begin_level()
+    {
+      final_level = time.at_end();
+      // The stable step scales with the inverse of the largest wave speed:
+      // every 100 steps it is checked against the one at the start and the
+      // step shrinks (never grows) with it.
+      if (time.step > 0 && time.step % 100 == 0 &&
+          parameters.fixed_time_step == 0)
+        {
+          const double c_now = model.max_wave_speed();
+          if (c_now > wave_speed_0)
+            time.dt = std::min(time.dt, dt_0 * wave_speed_0 / c_now);
+        }
+      h                  = time.next_step();
+      const double h_avg = 0.5 * (time.h_prev + h);
+      // v^{n-1/2} -> v^{n+1/2} (for the final level, v^{n-1/2} -> v^n).
+      const double c = parameters.mass_damping;
+      step_to        = final_level ? 0.5 * time.h_prev : h_avg;
+      d1             = 1 - 0.5 * c * step_to;
+      d2             = 1 / (1 + 0.5 * c * step_to);
+    }
+
+
+
+    template <int dim>
+    void
+    CentralDifference<dim>::update_velocity()
+    {
+      dealii::TimerOutput::Scope scope(timer, "time integration");
+      auto                      &v = model.velocity;
+      tbb::parallel_for(tbb::blocked_range<unsigned int>(0,
+                                                         model.n_nodes(),
+                                                         4096),
+                        [&](const tbb::blocked_range<unsigned int> &r) {
+                          for (unsigned int i = r.begin(); i < r.end(); ++i)
+                            v[i] = (d1 * v[i] + step_to * a[i]) * d2;
+                        });
+    }
+
+
+
+    template <int dim>
+    void
+    CentralDifference<dim>::apply_constraints()
+    {
+      dealii::TimerOutput::Scope scope(timer, "velocity constraints");
+      model.constraints().apply(model.velocity,
+                                time.t + 0.5 * h,
+                                dv,
+                                constrained);
+    }
+
+
+
+    template <int dim>
+    void
+    CentralDifference<dim>::advance()
+    {
+      dealii::TimerOutput::Scope scope(timer, "time integration");
+      const unsigned int         n            = model.n_nodes();
+      auto                      &u            = model.displacement;
+      const auto                &v            = model.velocity;
+      const MPI_Comm             communicator = model.get_communicator();
+      work_int                                = deterministic_sum(
+        n,
+        [&](const unsigned int i) {
+          const dealii::Tensor<1, dim> du = h * v[i];
+          u[i] += du;
+          return du * f_int[i];
+        },
+        communicator);
+      work_ext = 0;
+      if (has_external)
+        work_ext = deterministic_sum(
+          n,
+          [&](const unsigned int i) { return h * v[i] * f_ext[i]; },
+          communicator);
+      time.t += h;
+      ++time.step;
+      time.h_prev = h;
+    }
+
+
+
+    template <int dim>
+    void
+    CentralDifference<dim>::compute_forces()
+    {
+      dealii::TimerOutput::Scope scope(timer, "internal forces");
+      energy.stabilization = model.compute_forces(h, f_int);
+    }
+
+
+
+    template <int dim>
+    void
+    CentralDifference<dim>::complete_step()
+    {
+      external_force(time.t);
+      dealii::TimerOutput::Scope scope(timer, "time integration");
+      const unsigned int         n            = model.n_nodes();
+      const auto                &m            = model.mass();
+      const auto                &v            = model.velocity;
+      const MPI_Comm             communicator = model.get_communicator();
+      work_int += deterministic_sum(
+        n,
+        [&](const unsigned int i) {
+          a[i] = f_int[i];
+          if (has_external)
+            a[i] += f_ext[i];
+          a[i] /= m[i];
+          return h * v[i] * f_int[i];
+        },
+        communicator);
+      if (has_external)
+        work_ext += deterministic_sum(
+          n,
+          [&](const unsigned int i) { return h * v[i] * f_ext[i]; },
+          communicator);
+      energy.internal_work -= 0.5 * work_int;
+      energy.external_work += 0.5 * work_ext;
+    }
+
+
+
+#define INSTANTIATE(dim) template class CentralDifference<dim>;
+    SPALL_INSTANTIATE(INSTANTIATE)
+#undef INSTANTIATE
+  } // namespace Time
+} // namespace Spall
