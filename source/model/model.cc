@@ -1,4 +1,6 @@
+#include <deal.II/base/function.h>
 #include <deal.II/base/utilities.h>
+#include <deal.II/lac/vector.h>
 
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/tria.h>
@@ -15,6 +17,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <set>
 #include <sstream>
 
 namespace Spall
@@ -55,7 +58,8 @@ namespace Spall
   ModelParameters::parse_parameters(dealii::ParameterHandler &prm,
                                     const unsigned int        dim,
                                     const std::string &discretization_name,
-                                    const std::string &directory)
+                                    const std::string &directory,
+                                    const Effects     &effects)
   {
     idealization    = (dim == 3 ? Idealization::three_dimensional
                        : prm.get("Two-dimensional model") == "axisymmetric"
@@ -68,6 +72,12 @@ namespace Spall
     if (discretization == Discretization::coupled)
       coupling.parse_parameters(prm, dim);
     boundary_conditions.parse_parameters(prm, dim);
+    contact = effects.contact;
+    if (contact)
+      projectile.parse_parameters(prm,
+                                  dim,
+                                  idealization == Idealization::axisymmetric,
+                                  effects.friction);
   }
 
 
@@ -107,12 +117,16 @@ namespace Spall
       create_fe_mesh(mesh);
     create_subdomains(mesh);
     assemble_nodes();
+    if (parameters.contact)
+      create_contact();
     create_constraints();
 
-    const unsigned int n = n_nodes();
+    const unsigned int n = n_fe_nodes + n_particles();
     for (unsigned int i = 0; i < n; ++i)
       for (unsigned int d = 0; d < dim; ++d)
         velocity[i][d] = conditions->initial_velocity(positions[i], d);
+    if (contact)
+      velocity[contact->node()] = contact->projectile().initial_velocity();
     if (particle_domain)
       particle_domain->release_cell_faces();
   }
@@ -283,6 +297,87 @@ namespace Spall
 
   template <int dim>
   void
+  Model<dim>::create_contact()
+  {
+    const Contact::Projectile<dim> projectile(parameters.projectile);
+    const index_type               node = n_nodes();
+    positions.push_back(projectile.initial_tip());
+    lumped_mass.push_back(projectile.mass());
+    spacing.push_back(projectile.shape().diameter());
+    displacement.emplace_back();
+    velocity.emplace_back();
+
+    // The target: the particles at their physical positions x = X +
+    // sum_J N_J u_J and, so that the projectile meets the surface and not
+    // the particle centres half a spacing inside it, the centres of the
+    // particle cells' boundary faces (not of the coupling interface, which
+    // lies inside the body); and the FE boundary vertices. A particle's
+    // mass is shared by its points, so that the penalty springs on it add
+    // up to one point's.
+    Contact::TargetPoints<dim> points;
+    double                     largest_spacing = 0;
+    if (particle_domain)
+      {
+        const auto &cloud = particle_domain->particles();
+        std::vector<EFG::BoundaryFace<dim>> faces;
+        for (const auto &face : EFG::boundary_faces(cloud))
+          if (face.boundary_id != Coupling::interface_boundary_id)
+            faces.push_back(face);
+        std::vector<dealii::Point<dim>> x = cloud.position;
+        std::vector<unsigned int>       owner(cloud.n_particles());
+        std::vector<unsigned int>       n_points(cloud.n_particles(), 1);
+        for (unsigned int i = 0; i < cloud.n_particles(); ++i)
+          owner[i] = i;
+        for (const auto &face : faces)
+          {
+            x.push_back(face.centre);
+            owner.push_back(face.particle);
+            ++n_points[face.particle];
+          }
+        const EFG::CSRRows<double> rows = particle_domain->shape_values_at(x);
+        for (unsigned int p = 0; p < x.size(); ++p)
+          {
+            const unsigned int      i = owner[p];
+            std::vector<index_type> nodes;
+            std::vector<double>     coefficients;
+            for (unsigned int k = rows.start[p]; k < rows.start[p + 1]; ++k)
+              {
+                nodes.push_back(n_fe_nodes + rows.node[k]);
+                coefficients.push_back(rows.coefficient[k]);
+              }
+            points.add(x[p],
+                       lumped_mass[n_fe_nodes + i] / n_points[i],
+                       n_fe_nodes + i,
+                       nodes,
+                       coefficients);
+          }
+        for (unsigned int i = 0; i < cloud.n_particles(); ++i)
+          largest_spacing = std::max(largest_spacing, cloud.spacing[i]);
+      }
+    if (fe_domain)
+      {
+        std::set<index_type> vertices;
+        for (const unsigned int id : fe_domain->boundary_ids())
+          if (id != Coupling::interface_boundary_id)
+            for (const auto &entry : fe_domain->boundary_nodes(id))
+              vertices.insert(entry.first);
+        for (const index_type i : vertices)
+          {
+            points.add(positions[i], lumped_mass[i], i, {i}, {1.0});
+            largest_spacing = std::max(largest_spacing, spacing[i]);
+          }
+      }
+    // A particle's physical displacement differs from its own parameter
+    // by less than the variation of u over its support.
+    const double margin = 2 * parameters.efg.dilation * largest_spacing;
+    contact             = std::make_unique<Contact::PenaltyContact<dim>>(
+      projectile, parameters.projectile, std::move(points), node, margin);
+  }
+
+
+
+  template <int dim>
+  void
   Model<dim>::create_constraints()
   {
     sources.clear();
@@ -306,6 +401,22 @@ namespace Spall
                                                   *particle_domain,
                                                   n_fe_nodes,
                                                   velocity_constraints);
+    if (contact && parameters.projectile.prescribed_path)
+      {
+        // v_projectile = v_0 throughout, one constraint per component.
+        const auto v0 = contact->projectile().initial_velocity();
+        dealii::Vector<double> values(dim);
+        for (unsigned int d = 0; d < dim; ++d)
+          values[d] = v0[d];
+        projectile_path =
+          std::make_unique<dealii::Functions::ConstantFunction<dim>>(values);
+        for (unsigned int d = 0; d < dim; ++d)
+          velocity_constraints.add(d,
+                                   {contact->node()},
+                                   {1.0},
+                                   positions[contact->node()],
+                                   projectile_path.get());
+      }
     try
       {
         velocity_constraints.initialize(lumped_mass);
@@ -352,12 +463,19 @@ namespace Spall
     force.resize(n_nodes());
     if (fe_domain)
       fe_domain->compute_forces(displacement.data(), dt, force.data(), probe);
+    double stabilization = 0;
     if (particle_domain)
-      return particle_domain->compute_forces(displacement.data() + n_fe_nodes,
-                                             dt,
-                                             force.data() + n_fe_nodes,
-                                             probe);
-    return 0;
+      stabilization =
+        particle_domain->compute_forces(displacement.data() + n_fe_nodes,
+                                        dt,
+                                        force.data() + n_fe_nodes,
+                                        probe);
+    if (contact)
+      {
+        force[contact->node()] = dealii::Tensor<1, dim>();
+        contact->add_forces(displacement, velocity, dt, force, probe);
+      }
+    return stabilization;
   }
 
 
@@ -455,6 +573,9 @@ namespace Spall
   {
     if (i < n_fe_nodes)
       return "FE node at " + point_string(positions[i]);
+    if (contact && i == contact->node())
+      return "the projectile (nose tip at " +
+             point_string(contact->tip(displacement)) + ")";
     return "particle " + std::to_string(i - n_fe_nodes) +
            " (reference position " + point_string(positions[i]) + ")";
   }

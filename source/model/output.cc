@@ -13,11 +13,12 @@ namespace Spall
   {
     if (!particle_domain)
       return;
+    const unsigned int end = n_fe_nodes + n_particles();
     std::copy(displacement.begin() + n_fe_nodes,
-              displacement.end(),
+              displacement.begin() + end,
               particle_domain->displacement.begin());
     std::copy(velocity.begin() + n_fe_nodes,
-              velocity.end(),
+              velocity.begin() + end,
               particle_domain->velocity.begin());
   }
 

@@ -196,7 +196,7 @@ namespace Spall
                     dt,
                     hms(elapsed).c_str(),
                     hms(eta).c_str());
-      return buffer;
+      return note ? buffer + ("  " + note()) : std::string(buffer);
     }
 
 

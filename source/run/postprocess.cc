@@ -11,6 +11,7 @@
 #include <tbb/global_control.h>
 
 #include <filesystem>
+#include <limits>
 
 namespace Spall
 {
@@ -57,6 +58,30 @@ namespace Spall
     // the others would claim that they dissipate nothing.
     if (material->dissipated_energy_index() >= 0)
       columns.push_back({"dissipated_energy", "J", false});
+    if (const auto *contact = model->projectile_contact())
+      {
+        columns.insert(columns.end(),
+                       {{"projectile_position", "m", false},
+                        {"projectile_velocity", "m/s", false},
+                        {"contact_force", "N", false},
+                        {"contact_energy", "J", false},
+                        {"friction_dissipation", "J", false},
+                        {"n_contacts", "-", true}});
+        // Penetration and perforation are measured along the initial
+        // direction of flight, from the target's extent along it.
+        const auto  &projectile = contact->projectile();
+        const double speed      = projectile.initial_velocity().norm();
+        impact.direction = speed > 0 ? projectile.initial_velocity() / speed
+                                     : projectile.axis();
+        const auto &target = contact->target();
+        impact.front       = std::numeric_limits<double>::max();
+        impact.back        = -std::numeric_limits<double>::max();
+        for (const auto &x : target.position)
+          {
+            impact.front = std::min(impact.front, x * impact.direction);
+            impact.back  = std::max(impact.back, x * impact.direction);
+          }
+      }
     if (root)
       statistics =
         std::make_unique<Output::StatisticsFile>(directory + "/statistics.csv",
@@ -88,8 +113,27 @@ namespace Spall
 
   template <int dim>
   void
+  Simulation<dim>::record_impact()
+  {
+    const auto *contact = model->projectile_contact();
+    if (!contact)
+      return;
+    const auto        &projectile = contact->projectile();
+    const double       tip = contact->tip(model->displacement) * impact.direction;
+    const double       base =
+      tip - projectile.shape().length() * (projectile.axis() * impact.direction);
+    impact.max_penetration =
+      std::max(impact.max_penetration, tip - impact.front);
+    impact.perforated = base > impact.back && contact->n_active() == 0;
+  }
+
+
+
+  template <int dim>
+  void
   Simulation<dim>::postprocess(const bool last)
   {
+    record_impact();
     const double t = integrator->clock().t;
     if (integrator->clock().step % output_parameters.statistics_every == 0 ||
         last)
@@ -130,11 +174,13 @@ namespace Spall
       }
     vmax                    = dealii::Utilities::MPI::max(vmax, communicator);
     umax                    = dealii::Utilities::MPI::max(umax, communicator);
+    const auto  *contact        = model->projectile_contact();
+    const double contact_energy = contact ? contact->absorbed_energy() : 0.0;
     std::vector<double> row = {clock.t,
                                double(clock.step),
                                clock.dt,
                                e.kinetic,
-                               e.internal(),
+                               e.internal() - contact_energy,
                                e.stabilization,
                                e.external_work,
                                e.damping_work,
@@ -146,6 +192,17 @@ namespace Spall
         n, [&](const unsigned int i) { return m[i] * v[i][d]; }, communicator));
     if (material->dissipated_energy_index() >= 0)
       row.push_back(model->dissipated_energy());
+    if (contact)
+      {
+        const unsigned int i = contact->node();
+        row.insert(row.end(),
+                   {contact->tip(u) * impact.direction,
+                    v[i] * impact.direction,
+                    contact->force_on_projectile() * -impact.direction,
+                    contact_energy,
+                    contact->friction_dissipation(),
+                    double(contact->n_active())});
+      }
     if (statistics)
       statistics->add_row(row);
     if (probe_file)
@@ -217,12 +274,30 @@ namespace Spall
     summary.set("time_step", clock.dt);
     summary.set("stable_time_step", integrator->stable_time_step);
     summary.set("kinetic_energy", e.kinetic);
-    summary.set("internal_energy", e.internal());
+    const auto  *contact        = model->projectile_contact();
+    const double contact_energy = contact ? contact->absorbed_energy() : 0.0;
+    summary.set("internal_energy", e.internal() - contact_energy);
     summary.set("stabilization_energy", e.stabilization);
     summary.set("external_work", e.external_work);
     summary.set("damping_work", e.damping_work);
     if (material->dissipated_energy_index() >= 0)
       summary.set("dissipated_energy", model->dissipated_energy());
+    if (contact)
+      {
+        const auto        &p = contact->projectile();
+        const unsigned int i = contact->node();
+        Output::JsonObject projectile;
+        projectile.set("mass", p.mass());
+        projectile.set("striking_velocity", p.initial_velocity().norm());
+        // Along the initial direction of flight: negative for a rebound.
+        projectile.set("residual_velocity",
+                       model->velocity[i] * impact.direction);
+        projectile.set("perforated", impact.perforated);
+        projectile.set("max_penetration", impact.max_penetration);
+        projectile.set("contact_energy", contact_energy);
+        projectile.set("friction_dissipation", contact->friction_dissipation());
+        summary.set("projectile", projectile);
+      }
     summary.set("energy_balance_error", e.error);
     summary.set("max_energy_balance_error", e.max_error);
     summary.set("n_threads",
@@ -254,7 +329,8 @@ namespace Spall
 
 #define INSTANTIATE(dim)                                            \
   template void Simulation<dim>::start_output();                    \
-  template void Simulation<dim>::postprocess(const bool);           \
+  template void Simulation<dim>::postprocess(const bool);          \
+  template void Simulation<dim>::record_impact();           \
   template void Simulation<dim>::write_statistics();                \
   template void Simulation<dim>::write_output(const double);        \
   template void Simulation<dim>::write_summary(const std::string &, \

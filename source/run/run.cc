@@ -37,8 +37,7 @@ namespace Spall
   {
     dealii::ParameterHandler &prm = scene.prm;
     effects.parse_parameters(prm);
-    for (const char *name :
-         {EffectName::contact, EffectName::friction, EffectName::cracking})
+    for (const char *name : {EffectName::cracking})
       if (effects.is_on(name))
         {
           std::string entry = name;
@@ -46,10 +45,14 @@ namespace Spall
           throw InputError("Effects/" + entry,
                            std::string("the effect '") + name +
                              "' is not available yet in this version of "
-                             "Spall (no projectile or crack model); set it "
-                             "to false");
+                             "Spall (no crack model); set it to false");
         }
     time_parameters.parse_parameters(prm);
+    if (effects.contact && time_parameters.mass_damping > 0)
+      throw InputError("Time/Mass damping",
+                       "mass damping would also damp the projectile's "
+                       "flight; set it to 0 in a scene with "
+                       "Effects/Contact = true");
     output_parameters.parse_parameters(prm, dim);
     const std::string scene_directory =
       scene.name() == "<default scene>"
@@ -58,7 +61,8 @@ namespace Spall
     model_parameters.parse_parameters(prm,
                                       dim,
                                       scene.discretization(),
-                                      scene_directory);
+                                      scene_directory,
+                                      effects);
     prm.enter_subsection("Material");
     material_name = prm.get("Model name");
     prm.leave_subsection();
@@ -142,6 +146,14 @@ namespace Spall
     if (!output_parameters.test_mode)
       progress =
         std::make_unique<Output::Progress>(time_parameters.end_time, out);
+    if (progress && model->projectile_contact())
+      progress->set_note([this]() {
+        const auto *contact = model->projectile_contact();
+        std::ostringstream s;
+        s << std::setprecision(4) << "projectile "
+          << model->velocity[contact->node()] * impact.direction << " m/s";
+        return s.str();
+      });
 
     // One pass per time level t^n (DESIGN.md §6): the trial velocity to
     // t^{n+1/2} and its constraint correction (a reaction force at t^n);

@@ -2,6 +2,7 @@
 
 #include <spall/base/effects.h>
 #include <spall/constraints/boundary_conditions.h>
+#include <spall/contact/projectile.h>
 #include <spall/coupling/conversion.h>
 #include <spall/efg/particle_generator.h>
 #include <spall/efg/subdomain.h>
@@ -458,6 +459,7 @@ namespace Spall
     EFG::GeometryParameters::declare_parameters(prm);
     EFG::Parameters::declare_parameters(prm);
     Coupling::Parameters::declare_parameters(prm);
+    Contact::ProjectileParameters::declare_parameters(prm);
     Material::declare_parameters(prm);
     Effects::declare_parameters(prm);
     Constraints::BoundaryConditionParameters::declare_parameters(prm);

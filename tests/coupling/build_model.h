@@ -36,7 +36,8 @@ namespace SpallTest
     b.scene = std::make_unique<Spall::Scene>(file, std::vector<std::string>{});
     auto &prm = b.scene->prm;
     b.effects.parse_parameters(prm);
-    b.parameters.parse_parameters(prm, dim, b.scene->discretization(), "");
+    b.parameters.parse_parameters(
+      prm, dim, b.scene->discretization(), "", b.effects);
     b.material = Spall::Material::create_material_model(prm, b.effects);
     b.model    = std::make_unique<Spall::Model<dim>>(b.parameters,
                                                   *b.material,

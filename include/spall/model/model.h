@@ -7,9 +7,12 @@
 #include <deal.II/base/tensor.h>
 
 #include <spall/base/config.h>
+#include <spall/base/effects.h>
 #include <spall/base/idealization.h>
 #include <spall/constraints/boundary_conditions.h>
 #include <spall/constraints/velocity_constraints.h>
+#include <spall/contact/penalty_contact.h>
+#include <spall/contact/projectile.h>
 #include <spall/coupling/conversion.h>
 #include <spall/efg/particle_generator.h>
 #include <spall/efg/subdomain.h>
@@ -55,24 +58,32 @@ namespace Spall
     EFG::Parameters                          efg;
     Coupling::Parameters                     coupling;
     Constraints::BoundaryConditionParameters boundary_conditions;
+    /** Whether a rigid projectile strikes the body (Effects/Contact). */
+    bool contact = false;
+    /** The projectile, read with Effects/Contact = true. */
+    Contact::ProjectileParameters projectile;
     /** Directory of the scene file, for relative mesh paths. */
     std::string scene_directory;
 
     /**
      * Parse the entries of a scene of dimension @p dim (its discretisation
      * named @p discretization, its file in @p scene_directory), in the
-     * order geometry, EFG, coupling (coupled only), boundary conditions.
-     * Throws InputError naming the first entry that is wrong.
+     * order geometry, EFG, coupling (coupled only), boundary conditions,
+     * projectile (with @p effects' contact on). Throws InputError naming
+     * the first entry that is wrong.
      */
     void parse_parameters(dealii::ParameterHandler &prm,
                           const unsigned int        dim,
                           const std::string        &discretization,
-                          const std::string        &scene_directory);
+                          const std::string        &scene_directory,
+                          const Effects            &effects);
   };
 
   /**
    * The discretised body as the explicit loop sees it: one set of nodes,
-   * the locally owned FE vertices first and the particles after them,
+   * the locally owned FE vertices first, the particles after them and, if
+   * a projectile strikes the body, its node last (its displacement is the
+   * nose tip's, its mass the projectile's),
    * with lumped masses, internal forces, and the velocity constraints of
    * the boundary conditions and of the bridging-domain coupling (the ties
    * of Coupling::add_ties()). Each coupling row sums to zero (partitions of
@@ -104,11 +115,11 @@ namespace Spall
      */
     void setup();
 
-    /** Nodes on this rank: FE nodes, then particles. */
+    /** Nodes on this rank: FE nodes, particles, the projectile. */
     unsigned int
     n_nodes() const
     {
-      return n_fe_nodes + n_particles();
+      return n_fe_nodes + n_particles() + (contact ? 1 : 0);
     }
     /** Locally owned FE nodes (the first n_fe_nodes nodes). */
     unsigned int n_fe_nodes = 0;
@@ -206,6 +217,13 @@ namespace Spall
       return fe_domain.get();
     }
 
+    /** The projectile's contact with the body, or nullptr (no contact). */
+    const Contact::PenaltyContact<dim> *
+    projectile_contact() const
+    {
+      return contact.get();
+    }
+
     /** Number of MPI ranks. */
     unsigned int n_ranks() const;
 
@@ -229,7 +247,13 @@ namespace Spall
     void create_subdomains(const dealii::Triangulation<dim, dim> &mesh);
     /** The one node set: positions, masses, spacings, zero u and v. */
     void assemble_nodes();
-    /** Boundary conditions on both sides, then the coupling ties. */
+    /**
+     * The projectile's node (appended to the node set) and its contact
+     * with the particles and the FE boundary vertices.
+     */
+    void create_contact();
+    /** Boundary conditions on both sides, the coupling ties, and the
+     * projectile's prescribed path. */
     void create_constraints();
     /** The particle slices of u and v into the EFG subdomain. */
     void copy_particle_slices();
@@ -244,6 +268,9 @@ namespace Spall
     std::vector<std::unique_ptr<Constraints::BoundarySource<dim>>> sources;
     std::unique_ptr<Constraints::BoundaryConditions<dim>>          conditions;
     Constraints::VelocityConstraints<dim> velocity_constraints;
+    std::unique_ptr<Contact::PenaltyContact<dim>>                  contact;
+    /** The projectile's velocity, for a prescribed path. */
+    std::unique_ptr<dealii::Function<dim>> projectile_path;
 
     std::vector<double>             lumped_mass;
     std::vector<dealii::Point<dim>> positions;

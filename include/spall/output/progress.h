@@ -7,6 +7,7 @@
  */
 
 #include <chrono>
+#include <functional>
 #include <iostream>
 #include <string>
 
@@ -73,6 +74,16 @@ namespace Spall
       /** Whether the output is written as to a terminal. */
       bool is_tty() const;
 
+      /**
+       * Append the text that @p note returns to each progress line (e.g.
+       * the projectile's velocity). Called only when a line is printed.
+       */
+      void
+      set_note(std::function<std::string()> note)
+      {
+        this->note = std::move(note);
+      }
+
     private:
       using Clock = std::chrono::steady_clock;
 
@@ -88,8 +99,9 @@ namespace Spall
        */
       bool clock_due(Clock::time_point &now);
 
-      const double            end_time;
-      std::ostream           &out;
+      const double                 end_time;
+      std::function<std::string()> note;
+      std::ostream                &out;
       const bool              tty;
       const Clock::time_point start_wall_time;
 

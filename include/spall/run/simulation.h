@@ -64,6 +64,8 @@ namespace Spall
     void write_output(const double t);
     /** summary.json. */
     void write_summary(const std::string &status, const std::string &message);
+    /** The projectile's penetration and perforation at this level. */
+    void record_impact();
 
     const Scene  &scene;
     std::ostream &out;
@@ -95,6 +97,19 @@ namespace Spall
     unsigned int                            n_outputs   = 0;
     double                                  next_output = 0;
     std::unique_ptr<Output::StatisticsFile> statistics, probe_file;
+
+    /** What the projectile did (with a projectile only). */
+    struct ImpactRecord
+    {
+      /** The initial direction of flight. */
+      dealii::Tensor<1, dim> direction;
+      /** Extent of the target along it: front and back face. Units: m. */
+      double front = 0, back = 0;
+      /** Deepest nose position below the front face so far. Units: m. */
+      double max_penetration = 0;
+      /** Whether the projectile's base has passed the back face. */
+      bool perforated = false;
+    } impact;
   };
 } // namespace Spall
 

@@ -1,0 +1,151 @@
+#include <spall/contact/penalty_contact.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace Spall
+{
+  namespace Contact
+  {
+    template <int dim>
+    void
+    TargetPoints<dim>::add(const dealii::Point<dim>      &x,
+                           const double                   m,
+                           const index_type               anchor_node,
+                           const std::vector<index_type> &nodes,
+                           const std::vector<double>     &coefficients)
+    {
+      position.push_back(x);
+      mass.push_back(m);
+      anchor.push_back(anchor_node);
+      node.insert(node.end(), nodes.begin(), nodes.end());
+      coefficient.insert(coefficient.end(),
+                         coefficients.begin(),
+                         coefficients.end());
+      start.push_back(node.size());
+    }
+
+
+
+    template <int dim>
+    PenaltyContact<dim>::PenaltyContact(const Projectile<dim>      &projectile,
+                                        const ProjectileParameters &parameters,
+                                        TargetPoints<dim>         &&target,
+                                        const index_type projectile_node,
+                                        const double     search_margin)
+      : body(projectile)
+      , factor(parameters.penalty_factor)
+      , mu(parameters.friction)
+      , points(std::move(target))
+      , projectile_node(projectile_node)
+      , margin(search_margin)
+    {}
+
+
+
+    template <int dim>
+    void
+    PenaltyContact<dim>::add_forces(const Vector &u,
+                                    const Vector &v,
+                                    const double  dt,
+                                    Vector       &force,
+                                    const bool    probe)
+    {
+      if (probe)
+        return;
+      if (nodal_force.size() != u.size())
+        {
+          nodal_force.assign(u.size(), dealii::Tensor<1, dim>());
+          is_touched.assign(u.size(), false);
+        }
+
+      // Work of the forces of t^n over the step, with v = v^{n+1/2}.
+      double work = 0;
+      for (const index_type i : touched)
+        {
+          work += nodal_force[i] * v[i];
+          nodal_force[i] = dealii::Tensor<1, dim>();
+          is_touched[i]  = false;
+        }
+      touched.clear();
+      resultant    = dealii::Tensor<1, dim>();
+      n_in_contact = 0;
+      candidates   = 0;
+
+      const dealii::Point<dim>     tip    = this->tip(u);
+      const dealii::Point<dim>     centre = body.centre(tip);
+      const double                 reach  = body.bounding_radius() + margin;
+      const dealii::Tensor<1, dim> v_projectile = v[projectile_node];
+      double                       friction_power = 0;
+      auto add = [&](const index_type i, const dealii::Tensor<1, dim> &f) {
+        if (!is_touched[i])
+          {
+            is_touched[i] = true;
+            touched.push_back(i);
+          }
+        nodal_force[i] += f;
+      };
+      for (unsigned int p = 0; p < points.size(); ++p)
+        {
+          const dealii::Point<dim> near =
+            points.position[p] + u[points.anchor[p]];
+          if ((near - centre).norm_square() > reach * reach)
+            continue;
+          ++candidates;
+          dealii::Point<dim>     x = points.position[p];
+          dealii::Tensor<1, dim> n;
+          for (unsigned int k = points.start[p]; k < points.start[p + 1]; ++k)
+            x += points.coefficient[k] * u[points.node[k]];
+          const double d = body.signed_distance(x, tip, n);
+          if (!(d < 0))
+            continue;
+          ++n_in_contact;
+          const double           k = factor * points.mass[p] / (dt * dt);
+          dealii::Tensor<1, dim> f = (k * -d) * n;
+          if (mu > 0)
+            {
+              dealii::Tensor<1, dim> v_point;
+              for (unsigned int j = points.start[p]; j < points.start[p + 1];
+                   ++j)
+                v_point += points.coefficient[j] * v[points.node[j]];
+              const dealii::Tensor<1, dim> v_rel = v_point - v_projectile;
+              const dealii::Tensor<1, dim> v_t   = v_rel - (v_rel * n) * n;
+              const double                 speed = v_t.norm();
+              if (speed > 0)
+                {
+                  const double magnitude =
+                    std::min(mu * f.norm(),
+                             factor * points.mass[p] / dt * speed);
+                  const dealii::Tensor<1, dim> f_t = -magnitude / speed * v_t;
+                  friction_power += f_t * v_t;
+                  f += f_t;
+                }
+            }
+          for (unsigned int j = points.start[p]; j < points.start[p + 1]; ++j)
+            add(points.node[j], points.coefficient[j] * f);
+          resultant -= f;
+        }
+      if (n_in_contact > 0)
+        add(projectile_node, resultant);
+
+      for (const index_type i : touched)
+        {
+          force[i] += nodal_force[i];
+          work += nodal_force[i] * v[i];
+        }
+      if (started)
+        {
+          absorbed -= 0.5 * dt * work;
+          friction_work -= dt * friction_power;
+        }
+      started = true;
+    }
+
+
+
+    template struct TargetPoints<2>;
+    template struct TargetPoints<3>;
+    template class PenaltyContact<2>;
+    template class PenaltyContact<3>;
+  } // namespace Contact
+} // namespace Spall
