@@ -1,12 +1,12 @@
 #include <deal.II/base/tensor.h>
 
 #include <spall/efg/mesh_particles.h>
+#include <spall/mesh/face_key.h>
 #include <spall/mesh/gmsh_mesh.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdint>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -24,41 +24,9 @@ namespace Spall
     {
       using dealii::Point;
       using dealii::Tensor;
-
-      /** Sorted node indices of a face; unused entries hold the maximum. */
-      using FaceKey = std::array<unsigned int, 4>;
-
-      struct FaceKeyHash
-      {
-        std::size_t
-        operator()(const FaceKey &key) const
-        {
-          // splitmix64 finaliser of the four indices packed in two words.
-          const auto mix = [](std::uint64_t z) {
-            z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-            z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-            return z ^ (z >> 31);
-          };
-          const std::uint64_t a = (std::uint64_t(key[0]) << 32) | key[1];
-          const std::uint64_t b = (std::uint64_t(key[2]) << 32) | key[3];
-          return mix(a ^ mix(b));
-        }
-      };
-
-      FaceKey
-      make_key(const unsigned int *nodes, const unsigned int n)
-      {
-        FaceKey key;
-        key.fill(std::numeric_limits<unsigned int>::max());
-        for (unsigned int i = 0; i < n && i < 4; ++i) // insertion sort
-          {
-            unsigned int j = i;
-            for (; j > 0 && key[j - 1] > nodes[i]; --j)
-              key[j] = key[j - 1];
-            key[j] = nodes[i];
-          }
-        return key;
-      }
+      using Mesh::FaceKey;
+      using Mesh::FaceKeyHash;
+      using Mesh::make_key;
 
       std::string
       format_point(const Point<3> &x)

@@ -1,6 +1,7 @@
 #include <deal.II/base/tensor.h>
 
 #include <spall/base/config.h>
+#include <spall/mesh/face_key.h>
 #include <spall/mesh/gmsh_mesh.h>
 
 #include <gmsh.h>
@@ -333,24 +334,6 @@ namespace Spall
       private:
         int saved;
       };
-
-      /** Sorted node indices of a face; unused entries hold the maximum. */
-      using FaceKey = std::array<unsigned int, 4>;
-
-      FaceKey
-      make_key(const unsigned int *nodes, const unsigned int n)
-      {
-        FaceKey key;
-        key.fill(std::numeric_limits<unsigned int>::max());
-        for (unsigned int i = 0; i < n && i < 4; ++i) // insertion sort
-          {
-            unsigned int j = i;
-            for (; j > 0 && key[j - 1] > nodes[i]; --j)
-              key[j] = key[j - 1];
-            key[j] = nodes[i];
-          }
-        return key;
-      }
 
       /** Jacobian d x / d xi of a quadrilateral, hexahedron or prism at the
        * reference point @p xi (gmsh's reference cells). */

@@ -8,6 +8,7 @@
 #include <deal.II/grid/tria_iterator.h>
 
 #include <spall/base/config.h>
+#include <spall/mesh/face_key.h>
 #include <spall/mesh/triangulation.h>
 
 #include <algorithm>
@@ -33,24 +34,6 @@ namespace Spall
        */
       constexpr std::array<unsigned int, 8> lexicographic = {
         {0, 1, 3, 2, 4, 5, 7, 6}};
-
-      /** Sorted node indices of a face; unused entries hold the maximum. */
-      using FaceKey = std::array<unsigned int, 4>;
-
-      FaceKey
-      make_key(const unsigned int *nodes, const unsigned int n)
-      {
-        FaceKey key;
-        key.fill(std::numeric_limits<unsigned int>::max());
-        for (unsigned int i = 0; i < n && i < 4; ++i) // insertion sort
-          {
-            unsigned int j = i;
-            for (; j > 0 && key[j - 1] > nodes[i]; --j)
-              key[j] = key[j - 1];
-            key[j] = nodes[i];
-          }
-        return key;
-      }
 
       /**
        * Tolerances of the checks after creation. A cell's measure from
