@@ -1,5 +1,6 @@
 #include <deal.II/base/tensor.h>
 
+#include <spall/base/point_string.h>
 #include <spall/efg/mesh_particles.h>
 #include <spall/mesh/face_key.h>
 #include <spall/mesh/gmsh_mesh.h>
@@ -27,15 +28,6 @@ namespace Spall
       using Mesh::FaceKey;
       using Mesh::FaceKeyHash;
       using Mesh::make_key;
-
-      std::string
-      format_point(const Point<3> &x)
-      {
-        std::ostringstream out;
-        out.precision(6);
-        out << '(' << x[0] << ", " << x[1] << ", " << x[2] << ')';
-        return out.str();
-      }
 
       template <int dim>
       Point<dim>
@@ -455,7 +447,7 @@ namespace Spall
       description << summary(mesh, face_quadrature_points)
                   << ", in a cylinder of radius " << radius << " m and length "
                   << length << " m along axis " << axis << " from "
-                  << format_point(base_center) << ", spacing " << spacing
+                  << point_string(base_center) << ", spacing " << spacing
                   << " m; summed cell volume - pi R^2 L = "
                   << (volume - exact) / exact << " relative";
       cloud.description = description.str();

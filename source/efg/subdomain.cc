@@ -1,4 +1,5 @@
 #include <spall/base/input_error.h>
+#include <spall/base/point_string.h>
 #include <spall/efg/mls.h>
 #include <spall/efg/neighbor_search.h>
 #include <spall/efg/subdomain.h>
@@ -184,20 +185,6 @@ namespace Spall
 
 
 
-      template <int dim>
-      std::string
-      point_to_string(const dealii::Point<dim> &x)
-      {
-        std::ostringstream s;
-        s << '(';
-        for (unsigned int d = 0; d < dim; ++d)
-          s << (d ? ", " : "") << x[d];
-        s << ')';
-        return s.str();
-      }
-
-
-
       /** The identity in 3x3. */
       Material::Tensor2
       identity()
@@ -287,9 +274,9 @@ namespace Spall
         std::ostringstream message;
         message << "EFG/Dilation = " << parameters.dilation
                 << " is too small for the linear MLS basis: at "
-                << point_to_string(x) << " (cell of particle " << particle
-                << " at " << point_to_string(cloud.position[particle])
-                << ") only " << e.n_nonzero_weights()
+                << point_string(x) << " (cell of particle " << particle
+                << " at " << point_string(cloud.position[particle]) << ") only "
+                << e.n_nonzero_weights()
                 << " supports cover the point, and their moment matrix is "
                    "singular (reciprocal condition number "
                 << e.reciprocal_condition_number()
@@ -420,7 +407,7 @@ namespace Spall
               if (!(cloud.position[i][0] > 0))
                 throw InputError("Geometry",
                                  "axisymmetric particle " + std::to_string(i) +
-                                   " at " + point_to_string(cloud.position[i]) +
+                                   " at " + point_string(cloud.position[i]) +
                                    " is not at r > 0: the axisymmetric "
                                    "region must lie in r >= 0");
               particle_volume[i] *= 2 * M_PI * cloud.position[i][0];
@@ -637,7 +624,7 @@ namespace Spall
               throw std::runtime_error(
                 "material update failed at particle " +
                 std::to_string(c0 + worst) + " (reference position " +
-                point_to_string(cloud.position[c0 + worst]) +
+                point_string(cloud.position[c0 + worst]) +
                 ", det F = " + std::to_string(dealii::determinant(Fc[worst])) +
                 "): " + e.what());
             }
@@ -808,7 +795,7 @@ namespace Spall
           if (!(weight[i] > 0 && weight[i] <= 1))
             throw InputError("Coupling/Overlap width",
                              "particle " + std::to_string(i) + " at " +
-                               point_to_string(cloud.position[i]) +
+                               point_string(cloud.position[i]) +
                                " would get the energy weight " +
                                std::to_string(weight[i]) +
                                " (allowed: (0, 1]); the overlap band "
@@ -864,7 +851,7 @@ namespace Spall
                                  std::to_string(parameters.dilation) +
                                  " is too small for the linear MLS basis at "
                                  "the point " +
-                                 point_to_string(p) + " (" +
+                                 point_string(p) + " (" +
                                  std::to_string(e.n_nonzero_weights()) +
                                  " supports cover it)");
             }

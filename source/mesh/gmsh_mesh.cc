@@ -1,6 +1,7 @@
 #include <deal.II/base/tensor.h>
 
 #include <spall/base/config.h>
+#include <spall/base/point_string.h>
 #include <spall/mesh/face_key.h>
 #include <spall/mesh/gmsh_mesh.h>
 
@@ -131,18 +132,6 @@ namespace Spall
         gmsh::model::mesh::getElementProperties(
           gmsh_type, name, dim, order, n_nodes, local_coordinates, n_primary);
         return name;
-      }
-
-      std::string
-      format_point(const Point<3> &x, const int dim)
-      {
-        std::ostringstream out;
-        out.precision(6);
-        out << '(';
-        for (int d = 0; d < dim; ++d)
-          out << (d > 0 ? ", " : "") << x[d];
-        out << ')';
-        return out.str();
       }
 
       /**
@@ -541,8 +530,9 @@ namespace Spall
                     const GmshCellType &type,
                     const Point<3>     &centroid)
       {
+        const double coordinates[3] = {centroid[0], centroid[1], centroid[2]};
         return "element " + std::to_string(tag) + " (" + type.name +
-               ", centroid " + format_point(centroid, type.dim) + ")";
+               ", centroid " + point_string(coordinates, type.dim) + ")";
       }
 
       /**
