@@ -3,6 +3,7 @@
 
 #include <spall/base/input_error.h>
 #include <spall/material/holmquist_johnson_cook.h>
+#include <spall/material/kinematics.h>
 #include <spall/material/linear_elastic.h>
 #include <spall/scene/effects.h>
 
@@ -11,7 +12,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <sstream>
 #include <stdexcept>
 
 namespace Spall
@@ -195,31 +195,6 @@ namespace Spall
         return d;
       }
 
-      inline double
-      determinant(const Tensor2 &A)
-      {
-        return A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) +
-               A[0][1] * (A[1][2] * A[2][0] - A[1][0] * A[2][2]) +
-               A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
-      }
-
-      /** Cofactor matrix det(A) A^{-T}. */
-      inline Tensor2
-      cofactor(const Tensor2 &A)
-      {
-        Tensor2 C;
-        C[0][0] = A[1][1] * A[2][2] - A[1][2] * A[2][1];
-        C[0][1] = A[1][2] * A[2][0] - A[1][0] * A[2][2];
-        C[0][2] = A[1][0] * A[2][1] - A[1][1] * A[2][0];
-        C[1][0] = A[0][2] * A[2][1] - A[0][1] * A[2][2];
-        C[1][1] = A[0][0] * A[2][2] - A[0][2] * A[2][0];
-        C[1][2] = A[0][1] * A[2][0] - A[0][0] * A[2][1];
-        C[2][0] = A[0][1] * A[1][2] - A[0][2] * A[1][1];
-        C[2][1] = A[0][2] * A[1][0] - A[0][0] * A[1][2];
-        C[2][2] = A[0][0] * A[1][1] - A[0][1] * A[1][0];
-        return C;
-      }
-
       /** The polar stretch U = R^T F for the rotation R of F. */
       inline Tensor2
       stretch(const Tensor2 &R, const Tensor2 &F)
@@ -242,22 +217,6 @@ namespace Spall
         for (unsigned int d = 0; d < 3; ++d)
           sigma[d][d] -= p;
         return sigma;
-      }
-
-      /** Point index meaning "not in a batch". */
-      constexpr std::size_t no_index = static_cast<std::size_t>(-1);
-
-      [[noreturn]] void
-      throw_inverted(const double J, const std::size_t point)
-      {
-        std::ostringstream message;
-        message << model_name << ": inverted material point (det F = " << J
-                << " <= 0)";
-        if (point != no_index)
-          message << " at index " << point << " of the batch";
-        message << "; the mesh or particle arrangement has tangled, usually "
-                   "because the time step is too large.";
-        throw std::runtime_error(message.str());
       }
     } // namespace
 
@@ -660,7 +619,7 @@ namespace Spall
           const Tensor2 &F = batch.F[q];
           const double   J = determinant(F);
           if (!(J > 0.))
-            throw_inverted(J, q);
+            throw_inverted(model_name, J, q);
           const Tensor2 R  = polar_rotation(F);
           const Tensor2 U  = stretch(R, F);
           const double  mu = 1. / J - 1.;
@@ -760,7 +719,7 @@ namespace Spall
     {
       const double J = determinant(F);
       if (!(J > 0.))
-        throw_inverted(J, no_index);
+        throw_inverted(model_name, J, no_index);
       const double mu     = 1. / J - 1.;
       const double mu_max = pressure_on ? std::max(state[i_mu_max], mu) : 0.;
       double       p      = pressure(mu, mu_max);

@@ -1,6 +1,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <spall/base/input_error.h>
+#include <spall/material/kinematics.h>
 #include <spall/material/linear_elastic.h>
 
 #include <algorithm>
@@ -14,59 +15,6 @@ namespace Spall
   {
     namespace
     {
-      /**
-       * Cofactor matrix C = det(A) A^{-T} of @p A; returns det(A).
-       */
-      inline double
-      cofactor(const Tensor2 &A, Tensor2 &C)
-      {
-        C[0][0] = A[1][1] * A[2][2] - A[1][2] * A[2][1];
-        C[0][1] = A[1][2] * A[2][0] - A[1][0] * A[2][2];
-        C[0][2] = A[1][0] * A[2][1] - A[1][1] * A[2][0];
-        C[1][0] = A[0][2] * A[2][1] - A[0][1] * A[2][2];
-        C[1][1] = A[0][0] * A[2][2] - A[0][2] * A[2][0];
-        C[1][2] = A[0][1] * A[2][0] - A[0][0] * A[2][1];
-        C[2][0] = A[0][1] * A[1][2] - A[0][2] * A[1][1];
-        C[2][1] = A[0][2] * A[1][0] - A[0][0] * A[1][2];
-        C[2][2] = A[0][0] * A[1][1] - A[0][1] * A[1][0];
-        return A[0][0] * C[0][0] + A[0][1] * C[0][1] + A[0][2] * C[0][2];
-      }
-
-      inline double
-      determinant(const Tensor2 &A)
-      {
-        return A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) +
-               A[0][1] * (A[1][2] * A[2][0] - A[1][0] * A[2][2]) +
-               A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
-      }
-
-      /** A : B. */
-      inline double
-      contract(const Tensor2 &A, const Tensor2 &B)
-      {
-        double sum = 0.;
-        for (unsigned int i = 0; i < 3; ++i)
-          for (unsigned int j = 0; j < 3; ++j)
-            sum += A[i][j] * B[i][j];
-        return sum;
-      }
-
-      /** Point index meaning "not in a batch". */
-      constexpr std::size_t no_index = static_cast<std::size_t>(-1);
-
-      [[noreturn]] void
-      throw_inverted(const char *who, const double J, const std::size_t point)
-      {
-        std::ostringstream message;
-        message << who << ": inverted material point (det F = " << J
-                << " <= 0)";
-        if (point != no_index)
-          message << " at index " << point << " of the batch";
-        message << "; the mesh or particle arrangement has tangled, usually "
-                   "because the time step is too large.";
-        throw std::runtime_error(message.str());
-      }
-
       /**
        * One step of Higham's scaled Newton iteration on @p X, for X far
        * from orthogonal.

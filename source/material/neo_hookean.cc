@@ -1,11 +1,11 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/symmetric_tensor.h>
 
+#include <spall/material/kinematics.h>
 #include <spall/material/neo_hookean.h>
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace Spall
@@ -14,37 +14,7 @@ namespace Spall
   {
     namespace
     {
-      /** Cofactor matrix C = det(A) A^{-T} of @p A; returns det(A). */
-      inline double
-      cofactor(const Tensor2 &A, Tensor2 &C)
-      {
-        C[0][0] = A[1][1] * A[2][2] - A[1][2] * A[2][1];
-        C[0][1] = A[1][2] * A[2][0] - A[1][0] * A[2][2];
-        C[0][2] = A[1][0] * A[2][1] - A[1][1] * A[2][0];
-        C[1][0] = A[0][2] * A[2][1] - A[0][1] * A[2][2];
-        C[1][1] = A[0][0] * A[2][2] - A[0][2] * A[2][0];
-        C[1][2] = A[0][1] * A[2][0] - A[0][0] * A[2][1];
-        C[2][0] = A[0][1] * A[1][2] - A[0][2] * A[1][1];
-        C[2][1] = A[0][2] * A[1][0] - A[0][0] * A[1][2];
-        C[2][2] = A[0][0] * A[1][1] - A[0][1] * A[1][0];
-        return A[0][0] * C[0][0] + A[0][1] * C[0][1] + A[0][2] * C[0][2];
-      }
-
-      /** Point index meaning "not in a batch". */
-      constexpr std::size_t no_index = static_cast<std::size_t>(-1);
-
-      [[noreturn]] void
-      throw_inverted(const double J, const std::size_t point)
-      {
-        std::ostringstream message;
-        message << "neo-Hookean: inverted material point (det F = " << J
-                << " <= 0)";
-        if (point != no_index)
-          message << " at index " << point << " of the batch";
-        message << "; the mesh or particle arrangement has tangled, usually "
-                   "because the time step is too large.";
-        throw std::runtime_error(message.str());
-      }
+      constexpr char model_name[] = "neo-Hookean";
     } // namespace
 
 
@@ -85,7 +55,7 @@ namespace Spall
           Tensor2        cof;
           const double   J = cofactor(F, cof);
           if (!(J > 0.))
-            throw_inverted(J, q);
+            throw_inverted(model_name, J, q);
 
           // P = mu F + (lambda ln J - mu) F^{-T}, F^{-T} = cof / J.
           const double b = (lambda * std::log(J) - mu) / J;
@@ -105,7 +75,7 @@ namespace Spall
       Tensor2      cof;
       const double J = cofactor(F, cof);
       if (!(J > 0.))
-        throw_inverted(J, no_index);
+        throw_inverted(model_name, J, no_index);
 
       const double factor = mu + lambda * (1. - std::log(J));
       if (factor <= 0.)
@@ -136,7 +106,7 @@ namespace Spall
       const double mu     = constants.mu;
       const double J      = dealii::determinant(F);
       if (!(J > 0.))
-        throw_inverted(J, no_index);
+        throw_inverted(model_name, J, no_index);
 
       // In the eigenvalues c_i of C = F^T F,
       //   W = mu/2 sum (c_i - 1 - ln c_i) + lambda/8 (sum ln c_i)^2.

@@ -2,6 +2,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <spall/base/input_error.h>
+#include <spall/material/kinematics.h>
 #include <spall/material/linear_elastic.h>
 #include <spall/material/viscous_damage.h>
 #include <spall/scene/effects.h>
@@ -38,38 +39,6 @@ namespace Spall
       constexpr char        preset_hanchak_140[]     = "hanchak 140 MPa";
       constexpr char        law_exponential_stress[] = "exponential stress";
       constexpr char        law_seed[]               = "seed";
-
-      inline double
-      determinant(const Tensor2 &A)
-      {
-        return A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) +
-               A[0][1] * (A[1][2] * A[2][0] - A[1][0] * A[2][2]) +
-               A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
-      }
-
-      /** A : B. */
-      inline double
-      contract(const Tensor2 &A, const Tensor2 &B)
-      {
-        double sum = 0.;
-        for (unsigned int i = 0; i < 3; ++i)
-          for (unsigned int j = 0; j < 3; ++j)
-            sum += A[i][j] * B[i][j];
-        return sum;
-      }
-
-      [[noreturn]] void
-      throw_inverted(const double J, const std::size_t point)
-      {
-        std::ostringstream message;
-        message << model_name << ": inverted material point (det F = " << J
-                << " <= 0)";
-        if (point != static_cast<std::size_t>(-1))
-          message << " at index " << point << " of the batch";
-        message << "; the mesh or particle arrangement has tangled, usually "
-                   "because the time step is too large.";
-        throw std::runtime_error(message.str());
-      }
 
       /** @p text without leading and trailing white space. */
       std::string
@@ -714,7 +683,7 @@ namespace Spall
           Tensor2       &P = batch.P[q];
           const double   J = determinant(F);
           if (!(J > 0.))
-            throw_inverted(J, q);
+            throw_inverted(model_name, J, q);
           const Tensor2 R = polar_rotation(F);
           // tr(U - I) = R : F - 3.
           const double theta = contract(R, F) - 3.;
@@ -802,7 +771,7 @@ namespace Spall
       const double modulus = lambda + 2. * mu;
       const double J       = determinant(F);
       if (!(J > 0.))
-        throw_inverted(J, static_cast<std::size_t>(-1));
+        throw_inverted(model_name, J, no_index);
       // LinearElastic::wave_speed: the p-wave modulus bounds the tangent
       // while g = lambda tr(U - I) - 2 mu <= 0 (always for lambda < 0, as
       // lambda > -2 mu/3 and tr(U - I) > -3). Bound g from above without a
