@@ -20,30 +20,6 @@ namespace Spall
 
 
     void
-    NeoHookean::declare_parameters(dealii::ParameterHandler &prm)
-    {
-      ElasticConstants::declare_parameters(prm);
-    }
-
-
-
-    void
-    NeoHookean::parse_parameters(dealii::ParameterHandler &prm)
-    {
-      constants.parse_parameters(prm);
-    }
-
-
-
-    double
-    NeoHookean::reference_density() const
-    {
-      return constants.density;
-    }
-
-
-
-    void
     NeoHookean::update(const PointBatch &batch) const
     {
       const double lambda = constants.lambda;

@@ -414,15 +414,16 @@ namespace Spall
         refuse(t_c_entry, "> 0 (s)", p.t_c);
       params = p;
 
-      const double E  = p.youngs_modulus;
-      const double nu = p.poissons_ratio;
-      mu              = E / (2. * (1. + nu));
-      lambda          = E * nu / ((1. + nu) * (1. - 2. * nu));
-      bulk            = E / (3. * (1. - 2. * nu));
+      const double     E  = p.youngs_modulus;
+      const double     nu = p.poissons_ratio;
       ElasticConstants constants;
       constants.density        = p.density;
       constants.youngs_modulus = E;
       constants.poissons_ratio = nu;
+      constants.compute_lame_constants();
+      mu     = constants.mu;
+      lambda = constants.lambda;
+      bulk   = E / (3. * (1. - 2. * nu));
       elastic =
         LinearElastic(constants, LinearElastic::Kinematics::corotational);
 

@@ -1,59 +1,13 @@
 #ifndef spall_material_linear_elastic_h
 #define spall_material_linear_elastic_h
 
+#include <spall/material/elastic_constants.h>
 #include <spall/material/interface.h>
 
 namespace Spall
 {
   namespace Material
   {
-    /**
-     * Isotropic elastic constants as a model reads them from its parameter
-     * subsection: "Density", "Young's modulus", "Poisson's ratio", and the
-     * Lamé constants derived from them. Shared by the elastic models (and
-     * meant for any isotropic model that starts from them).
-     *
-     * Invariants after parse_parameters(): density > 0, youngs_modulus > 0,
-     * 0 <= poissons_ratio < 0.5, hence lambda >= 0 and mu > 0. A negative
-     * Poisson's ratio is refused because the wave-speed bounds of the models
-     * assume lambda >= 0; 0.5 (incompressible) makes lambda infinite.
-     */
-    struct ElasticConstants
-    {
-      /** Reference mass density. Units: kg/m^3. */
-      double density = 2400.;
-      /** Young's modulus. Units: Pa. */
-      double youngs_modulus = 30.e9;
-      /** Poisson's ratio. Dimensionless. */
-      double poissons_ratio = 0.2;
-      /** First Lamé constant; set by parse_parameters(). Units: Pa. */
-      double lambda = 0.;
-      /** Shear modulus; set by parse_parameters(). Units: Pa. */
-      double mu = 0.;
-
-      /**
-       * Declare "Density", "Young's modulus" and "Poisson's ratio" in the
-       * current subsection; the defaults are those of a normal-strength
-       * concrete.
-       */
-      static void declare_parameters(dealii::ParameterHandler &prm);
-
-      /**
-       * Read the entries and compute lambda and mu. Throws InputError (a
-       * std::runtime_error) for a value outside the range stated above; its
-       * entry() and its message start with the entry name ("Density"),
-       * which create_material_model() prefixes with the subsection path.
-       */
-      void parse_parameters(dealii::ParameterHandler &prm);
-
-      /** P-wave (constrained) modulus lambda + 2 mu. Units: Pa. */
-      double
-      p_wave_modulus() const
-      {
-        return lambda + 2. * mu;
-      }
-    };
-
     /**
      * Rotation R of the polar decomposition F = R U (U symmetric positive
      * definite) of a deformation gradient with det F > 0. Near an orthogonal
@@ -85,7 +39,7 @@ namespace Spall
      * No state variables, supports no effect. A point with det F <= 0
      * (inverted) makes update() throw std::runtime_error.
      */
-    class LinearElastic : public Interface
+    class LinearElastic : public ElasticModel
     {
     public:
       /** How the strain is measured. */
@@ -95,7 +49,7 @@ namespace Spall
         corotational
       };
 
-      /** Declare the entries of subsection "Material/Linear elastic". */
+      /** The default constants, until parse_parameters(). */
       LinearElastic() = default;
 
       /**
@@ -108,11 +62,13 @@ namespace Spall
        */
       LinearElastic(const ElasticConstants &constants, Kinematics kinematics);
 
+      /**
+       * Declare the entries of subsection "Material/Linear elastic": the
+       * elastic constants and "Kinematics".
+       */
       static void declare_parameters(dealii::ParameterHandler &prm);
 
       void parse_parameters(dealii::ParameterHandler &prm) override;
-
-      double reference_density() const override;
 
       void update(const PointBatch &batch) const override;
 
@@ -145,16 +101,8 @@ namespace Spall
         return kinematics_;
       }
 
-      /** The elastic constants read from the parameters. */
-      const ElasticConstants &
-      elastic_constants() const
-      {
-        return constants;
-      }
-
     private:
-      ElasticConstants constants;
-      Kinematics       kinematics_ = Kinematics::corotational;
+      Kinematics kinematics_ = Kinematics::corotational;
     };
   } // namespace Material
 } // namespace Spall

@@ -1,8 +1,7 @@
 #ifndef spall_material_neo_hookean_h
 #define spall_material_neo_hookean_h
 
-#include <spall/material/interface.h>
-#include <spall/material/linear_elastic.h>
+#include <spall/material/elastic_constants.h>
 
 namespace Spall
 {
@@ -23,16 +22,9 @@ namespace Spall
      * supports no effect. A point with det F <= 0 makes update() and
      * wave_speed() throw std::runtime_error.
      */
-    class NeoHookean : public Interface
+    class NeoHookean : public ElasticModel
     {
     public:
-      /** Declare the entries of subsection "Material/Neo-Hookean". */
-      static void declare_parameters(dealii::ParameterHandler &prm);
-
-      void parse_parameters(dealii::ParameterHandler &prm) override;
-
-      double reference_density() const override;
-
       void update(const PointBatch &batch) const override;
 
       /**
@@ -54,16 +46,6 @@ namespace Spall
        * volume).
        */
       double strain_energy_density(const Tensor2 &F) const;
-
-      /** The elastic constants read from the parameters. */
-      const ElasticConstants &
-      elastic_constants() const
-      {
-        return constants;
-      }
-
-    private:
-      ElasticConstants constants;
     };
   } // namespace Material
 } // namespace Spall
