@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <mutex>
 #include <numeric>
 #include <sstream>
 
@@ -216,19 +218,32 @@ namespace Spall
     void
     Subdomain<dim>::setup()
     {
-      const unsigned int n = cloud.n_particles();
-      if (n == 0)
+      if (cloud.n_particles() == 0)
         throw InputError("Geometry",
                          "the particle region is empty: no particle was "
                          "created (check the region's size against the "
                          "particle spacing)");
       input_index = sort_along_morton_curve(cloud);
+      set_support_radii();
+      compute_shape_functions();
+      compute_masses();
+      compute_stabilization_factors();
+      initialize_fields();
+      partition_into_blocks();
+    }
 
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::set_support_radii()
+    {
       // Support radii: dilation times the particle's size, taken as the
       // larger of its spacing (the cube root of the cell volume) and twice
       // the distance from the particle to its farthest cell-face centre.
       // The two agree on a lattice; for elongated cells of unstructured
       // meshes the second keeps every face point covered.
+      const unsigned int n = cloud.n_particles();
       for (unsigned int i = 0; i < n; ++i)
         for (unsigned int q = cloud.face_start[i]; q < cloud.face_start[i + 1];)
           {
@@ -256,9 +271,15 @@ namespace Spall
       support_radius.resize(n);
       for (unsigned int i = 0; i < n; ++i)
         support_radius[i] = parameters.dilation * cloud.spacing[i];
-      const std::vector<double> &radius = support_radius;
+    }
 
-      const NeighborSearch<dim>    search(cloud.position, radius);
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::compute_shape_functions()
+    {
+      const NeighborSearch<dim>    search(cloud.position, support_radius);
       const MLSShapeFunctions<dim> mls(
         Kernel{parameters.kernel, parameters.exponential_shape});
 
@@ -268,47 +289,26 @@ namespace Spall
       // once at their final size; the second evaluates the shape functions
       // and fills the rows in place. No per-particle temporaries survive a
       // particle, so the set-up peaks at the size of the result.
-      auto failure = [&](const unsigned int          particle,
-                         const dealii::Point<dim>   &x,
-                         const SingularMomentMatrix &e) {
-        std::ostringstream message;
-        message << "EFG/Dilation = " << parameters.dilation
-                << " is too small for the linear MLS basis: at "
-                << point_string(x) << " (cell of particle " << particle
-                << " at " << point_string(cloud.position[particle]) << ") only "
-                << e.n_nonzero_weights()
-                << " supports cover the point, and their moment matrix is "
-                   "singular (reciprocal condition number "
-                << e.reciprocal_condition_number()
-                << "). Increase the dilation (1.5 to 2.2 is usual).";
-        return InputError("EFG/Dilation", message.str());
-      };
+      allocate_rows(search);
+      fill_rows(search, mls);
+    }
 
-      // The sorted union of the nodes covering particle i and its faces.
-      auto row_pattern = [&](const unsigned int       i,
-                             std::vector<index_type> &neighbors,
-                             std::vector<index_type> &pattern) {
-        search.find_covering_nodes(cloud.position[i], pattern);
-        for (unsigned int q = cloud.face_start[i]; q < cloud.face_start[i + 1];
-             ++q)
-          {
-            search.find_covering_nodes(cloud.face_point[q], neighbors);
-            pattern.insert(pattern.end(), neighbors.begin(), neighbors.end());
-          }
-        std::sort(pattern.begin(), pattern.end());
-        pattern.erase(std::unique(pattern.begin(), pattern.end()),
-                      pattern.end());
-      };
 
+
+    template <int dim>
+    void
+    Subdomain<dim>::allocate_rows(const NeighborSearch<dim> &search)
+    {
+      const unsigned int n = cloud.n_particles();
       gradient.start.assign(n + 1, 0);
       tbb::parallel_for(tbb::blocked_range<unsigned int>(0, n, 256),
                         [&](const tbb::blocked_range<unsigned int> &range) {
-                          std::vector<index_type> neighbors, pattern;
+                          RowScratch scratch;
                           for (unsigned int i = range.begin(); i < range.end();
                                ++i)
                             {
-                              row_pattern(i, neighbors, pattern);
-                              gradient.start[i + 1] = pattern.size();
+                              row_pattern(search, i, scratch);
+                              gradient.start[i + 1] = scratch.pattern.size();
                             }
                         });
       for (unsigned int i = 0; i < n; ++i)
@@ -316,72 +316,27 @@ namespace Spall
       gradient.node.assign(gradient.start[n], 0);
       gradient.coefficient.assign(gradient.start[n], dealii::Tensor<1, dim>());
       value.assign(gradient.start[n], 0.0);
+    }
 
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::fill_rows(const NeighborSearch<dim>    &search,
+                              const MLSShapeFunctions<dim> &mls)
+    {
+      // The first error of any thread is rethrown; the others are dropped.
       std::exception_ptr first_error;
       std::mutex         error_mutex;
       tbb::parallel_for(
-        tbb::blocked_range<unsigned int>(0, n, 256),
+        tbb::blocked_range<unsigned int>(0, cloud.n_particles(), 256),
         [&](const tbb::blocked_range<unsigned int> &range) {
-          std::vector<index_type> neighbors, pattern;
-          std::vector<double>     values;
+          RowScratch scratch;
           for (unsigned int i = range.begin(); i < range.end(); ++i)
             {
               try
                 {
-                  row_pattern(i, neighbors, pattern);
-                  const unsigned int s = gradient.start[i];
-                  std::copy(pattern.begin(),
-                            pattern.end(),
-                            gradient.node.begin() + s);
-                  // Slot of node J in row i.
-                  auto slot = [&](const index_type J) {
-                    return s + (std::lower_bound(pattern.begin(),
-                                                 pattern.end(),
-                                                 J) -
-                                pattern.begin());
-                  };
-                  const double inv_measure = 1.0 / cloud.cell_measure[i];
-                  for (unsigned int q = cloud.face_start[i];
-                       q < cloud.face_start[i + 1];
-                       ++q)
-                    {
-                      const dealii::Point<dim> &xq = cloud.face_point[q];
-                      search.find_covering_nodes(xq, neighbors);
-                      try
-                        {
-                          mls.compute(xq,
-                                      neighbors,
-                                      cloud.position,
-                                      radius,
-                                      values,
-                                      nullptr);
-                        }
-                      catch (const SingularMomentMatrix &e)
-                        {
-                          throw failure(i, xq, e);
-                        }
-                      const dealii::Tensor<1, dim> nw =
-                        cloud.face_weighted_normal[q] * inv_measure;
-                      for (unsigned int k = 0; k < neighbors.size(); ++k)
-                        gradient.coefficient[slot(neighbors[k])] +=
-                          values[k] * nw;
-                    }
-                  search.find_covering_nodes(cloud.position[i], neighbors);
-                  try
-                    {
-                      mls.compute(cloud.position[i],
-                                  neighbors,
-                                  cloud.position,
-                                  radius,
-                                  values,
-                                  nullptr);
-                    }
-                  catch (const SingularMomentMatrix &e)
-                    {
-                      throw failure(i, cloud.position[i], e);
-                    }
-                  for (unsigned int k = 0; k < neighbors.size(); ++k)
-                    value[slot(neighbors[k])] += values[k];
+                  fill_row(search, mls, i, scratch);
                 }
               catch (...)
                 {
@@ -394,8 +349,118 @@ namespace Spall
         });
       if (first_error)
         std::rethrow_exception(first_error);
+    }
 
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::row_pattern(const NeighborSearch<dim> &search,
+                                const unsigned int         i,
+                                RowScratch                &scratch) const
+    {
+      std::vector<index_type> &neighbors = scratch.neighbors;
+      std::vector<index_type> &pattern   = scratch.pattern;
+      search.find_covering_nodes(cloud.position[i], pattern);
+      for (unsigned int q = cloud.face_start[i]; q < cloud.face_start[i + 1];
+           ++q)
+        {
+          search.find_covering_nodes(cloud.face_point[q], neighbors);
+          pattern.insert(pattern.end(), neighbors.begin(), neighbors.end());
+        }
+      std::sort(pattern.begin(), pattern.end());
+      pattern.erase(std::unique(pattern.begin(), pattern.end()), pattern.end());
+    }
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::fill_row(const NeighborSearch<dim>    &search,
+                             const MLSShapeFunctions<dim> &mls,
+                             const unsigned int            i,
+                             RowScratch                   &scratch)
+    {
+      std::vector<index_type>       &neighbors = scratch.neighbors;
+      const std::vector<index_type> &pattern   = scratch.pattern;
+      std::vector<double>           &values    = scratch.values;
+      const std::vector<double>     &radius    = support_radius;
+
+      row_pattern(search, i, scratch);
+      const unsigned int s = gradient.start[i];
+      std::copy(pattern.begin(), pattern.end(), gradient.node.begin() + s);
+      // Slot of node J in row i.
+      auto slot = [&](const index_type J) {
+        return s + (std::lower_bound(pattern.begin(), pattern.end(), J) -
+                    pattern.begin());
+      };
+      const double inv_measure = 1.0 / cloud.cell_measure[i];
+      for (unsigned int q = cloud.face_start[i]; q < cloud.face_start[i + 1];
+           ++q)
+        {
+          const dealii::Point<dim> &xq = cloud.face_point[q];
+          search.find_covering_nodes(xq, neighbors);
+          try
+            {
+              mls.compute(
+                xq, neighbors, cloud.position, radius, values, nullptr);
+            }
+          catch (const SingularMomentMatrix &e)
+            {
+              throw dilation_too_small(i, xq, e);
+            }
+          const dealii::Tensor<1, dim> nw =
+            cloud.face_weighted_normal[q] * inv_measure;
+          for (unsigned int k = 0; k < neighbors.size(); ++k)
+            gradient.coefficient[slot(neighbors[k])] += values[k] * nw;
+        }
+      search.find_covering_nodes(cloud.position[i], neighbors);
+      try
+        {
+          mls.compute(cloud.position[i],
+                      neighbors,
+                      cloud.position,
+                      radius,
+                      values,
+                      nullptr);
+        }
+      catch (const SingularMomentMatrix &e)
+        {
+          throw dilation_too_small(i, cloud.position[i], e);
+        }
+      for (unsigned int k = 0; k < neighbors.size(); ++k)
+        value[slot(neighbors[k])] += values[k];
+    }
+
+
+
+    template <int dim>
+    InputError
+    Subdomain<dim>::dilation_too_small(const unsigned int          particle,
+                                       const dealii::Point<dim>   &x,
+                                       const SingularMomentMatrix &e) const
+    {
+      std::ostringstream message;
+      message << "EFG/Dilation = " << parameters.dilation
+              << " is too small for the linear MLS basis: at "
+              << point_string(x) << " (cell of particle " << particle << " at "
+              << point_string(cloud.position[particle]) << ") only "
+              << e.n_nonzero_weights()
+              << " supports cover the point, and their moment matrix is "
+                 "singular (reciprocal condition number "
+              << e.reciprocal_condition_number()
+              << "). Increase the dilation (1.5 to 2.2 is usual).";
+      return InputError("EFG/Dilation", message.str());
+    }
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::compute_masses()
+    {
       // Physical volumes and lumped masses.
+      const unsigned int n = cloud.n_particles();
       particle_volume.resize(n);
       lumped_mass.resize(n);
       const double rho = material.reference_density();
@@ -414,15 +479,24 @@ namespace Spall
             }
           lumped_mass[i] = rho * particle_volume[i];
         }
+    }
 
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::compute_stabilization_factors()
+    {
       // Pair-penalty factor alpha M V_I / n_I, M the p-wave modulus; pair
       // (I, J) has stiffness factor / |X_IJ|^2, so that the penalty energy
       // density is alpha M times the mean squared unexplained relative
       // displacement divided by the pair distance (a strain): smooth fields,
       // for which that error grows like |X_IJ|^2, are penalised least.
+      const unsigned int n = cloud.n_particles();
       stabilization_factor.assign(n, 0.0);
       if (parameters.stabilization == Stabilization::pair_penalty)
         {
+          const double rho     = material.reference_density();
           const double c       = material.reference_wave_speed();
           const double modulus = rho * c * c;
           for (unsigned int i = 0; i < n; ++i)
@@ -435,7 +509,15 @@ namespace Spall
                                           n_pairs;
             }
         }
+    }
 
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::initialize_fields()
+    {
+      const unsigned int n = cloud.n_particles();
       displacement.assign(n, dealii::Tensor<1, dim>());
       velocity.assign(n, dealii::Tensor<1, dim>());
       F.assign(n, identity());
@@ -443,8 +525,16 @@ namespace Spall
       state.assign(std::size_t(n) * n_state, 0.0);
       for (unsigned int i = 0; i < n; ++i)
         material.initialize_state(state.data() + std::size_t(i) * n_state);
+    }
 
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::partition_into_blocks()
+    {
       // Thread blocks: contiguous ranges with their own force buffers.
+      const unsigned int n        = cloud.n_particles();
       const unsigned int n_blocks = std::max(
         1u, std::min<unsigned int>(tbb::info::default_concurrency(), n / 64));
       block_start.resize(n_blocks + 1);
@@ -870,11 +960,7 @@ namespace Spall
     typename Subdomain<dim>::Vector
     Subdomain<dim>::physical_displacement() const
     {
-      Vector result(n_particles());
-      for (unsigned int i = 0; i < n_particles(); ++i)
-        for (unsigned int k = gradient.start[i]; k < gradient.start[i + 1]; ++k)
-          result[i] += value[k] * displacement[gradient.node[k]];
-      return result;
+      return values_at_particles(displacement);
     }
 
 
@@ -883,10 +969,19 @@ namespace Spall
     typename Subdomain<dim>::Vector
     Subdomain<dim>::physical_velocity() const
     {
+      return values_at_particles(velocity);
+    }
+
+
+
+    template <int dim>
+    typename Subdomain<dim>::Vector
+    Subdomain<dim>::values_at_particles(const Vector &nodal) const
+    {
       Vector result(n_particles());
       for (unsigned int i = 0; i < n_particles(); ++i)
         for (unsigned int k = gradient.start[i]; k < gradient.start[i + 1]; ++k)
-          result[i] += value[k] * velocity[gradient.node[k]];
+          result[i] += value[k] * nodal[gradient.node[k]];
       return result;
     }
 

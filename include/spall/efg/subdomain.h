@@ -17,8 +17,16 @@
 
 namespace Spall
 {
+  class InputError;
+
   namespace EFG
   {
+    template <int dim>
+    class NeighborSearch;
+    template <int dim>
+    class MLSShapeFunctions;
+    class SingularMomentMatrix;
+
     /** The zero-energy-mode control added to nodal integration. */
     enum class Stabilization
     {
@@ -242,6 +250,92 @@ namespace Spall
       double integrate_state(const unsigned int component) const;
 
     private:
+      /**
+       * @name The steps of setup(), in the order in which it takes them
+       */
+      /** @{ */
+
+      /**
+       * Enlarge the spacing of a particle whose cell-face centres lie
+       * farther than half of it, then support radius = dilation times
+       * spacing.
+       */
+      void set_support_radii();
+
+      /**
+       * The SCNI gradients and the shape function values at the particles
+       * (rows of @c gradient and @c value), in two passes: allocate_rows(),
+       * fill_rows().
+       */
+      void compute_shape_functions();
+
+      /** Scratch of one thread in the passes over the rows. */
+      struct RowScratch
+      {
+        std::vector<index_type> neighbors;
+        std::vector<index_type> pattern;
+        std::vector<double>     values;
+      };
+
+      /**
+       * First pass: the length of each row, so that the CSR arrays are
+       * allocated once at their final size (zeroed).
+       */
+      void allocate_rows(const NeighborSearch<dim> &search);
+
+      /**
+       * Second pass: evaluate the shape functions and fill every row in
+       * place, on all threads; the first error of any thread is rethrown.
+       */
+      void fill_rows(const NeighborSearch<dim>    &search,
+                     const MLSShapeFunctions<dim> &mls);
+
+      /**
+       * The nodes of row @p i into scratch.pattern: the sorted union of the
+       * nodes covering particle @p i and its cell-face points.
+       */
+      void row_pattern(const NeighborSearch<dim> &search,
+                       const unsigned int         i,
+                       RowScratch                &scratch) const;
+
+      /**
+       * Fill row @p i: gradient G_iJ = sum over the cell-face points of
+       * N_J n w / V_i, and value N_J(X_i). Throws dilation_too_small() for
+       * a singular moment matrix.
+       */
+      void fill_row(const NeighborSearch<dim>    &search,
+                    const MLSShapeFunctions<dim> &mls,
+                    const unsigned int            i,
+                    RowScratch                   &scratch);
+
+      /**
+       * The InputError naming "EFG/Dilation" of a singular moment matrix
+       * @p e at @p x, a point of the cell of @p particle.
+       */
+      InputError dilation_too_small(const unsigned int          particle,
+                                    const dealii::Point<dim>   &x,
+                                    const SingularMomentMatrix &e) const;
+
+      /** Physical volumes (2 pi r A axisymmetric) and lumped masses. */
+      void compute_masses();
+
+      /** The pair-penalty factors (zero without the penalty). */
+      void compute_stabilization_factors();
+
+      /** Zero displacement and velocity, F = I, P = 0, virgin state. */
+      void initialize_fields();
+
+      /**
+       * The thread blocks of compute_forces(): contiguous particle ranges,
+       * the nodes each one touches, and their force buffers.
+       */
+      void partition_into_blocks();
+
+      /** @} */
+
+      /** sum_J N_J(X_I) nodal_J at each particle I. */
+      Vector values_at_particles(const Vector &nodal) const;
+
       /** Forces of the particles [begin, end) into @p force. */
       void process_block(const unsigned int            begin,
                          const unsigned int            end,
