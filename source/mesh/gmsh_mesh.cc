@@ -593,13 +593,12 @@ namespace Spall
       }
 
       /**
-       * Reads the cells of dimension dim from the current gmsh model.
+       * Throws unless the current gmsh model has no elements of a dimension
+       * above @p dim: read_gmsh_mesh<dim> would silently drop them.
        */
-      template <int dim>
-      GmshMesh
-      read_model(const std::string &source)
+      void
+      check_no_higher_dimension(const int dim, const std::string &where)
       {
-        const std::string where = "'" + source + "'";
         for (int d = dim + 1; d <= 3; ++d)
           {
             std::vector<int> types;
@@ -611,39 +610,44 @@ namespace Spall
                                        "> needs a mesh of dimension " +
                                        std::to_string(dim));
           }
+      }
 
-        GmshMesh mesh;
-        mesh.dim    = dim;
-        mesh.source = source;
-
-        // Nodes, and a map from gmsh node tags to our indices.
-        std::vector<std::size_t> node_tags;
-        std::vector<double>      coordinates, parametric;
-        gmsh::model::mesh::getNodes(
-          node_tags, coordinates, parametric, -1, -1, false, false);
-        mesh.nodes.resize(node_tags.size());
-        for (unsigned int i = 0; i < node_tags.size(); ++i)
-          mesh.nodes[i] = Point<3>(coordinates[3 * i],
-                                   coordinates[3 * i + 1],
-                                   coordinates[3 * i + 2]);
-        const std::size_t max_tag =
-          node_tags.empty()
-            ? 0
-            : *std::max_element(node_tags.begin(), node_tags.end());
-        constexpr unsigned int no_node = std::numeric_limits<unsigned>::max();
-        std::vector<unsigned int>                     dense_index;
-        std::unordered_map<std::size_t, unsigned int> sparse_index;
-        const bool dense = max_tag <= 4 * node_tags.size() + 1024;
-        if (dense)
-          {
-            dense_index.assign(max_tag + 1, no_node);
+      /**
+       * Our index of each gmsh node tag (gmsh tags need not be contiguous):
+       * a table when they nearly are, the usual case, and a hash map when
+       * the largest tag is far above the number of nodes.
+       */
+      class NodeIndex
+      {
+      public:
+        /** Tag node_tags[i] is node i; @p where names the mesh. */
+        NodeIndex(const std::vector<std::size_t> &node_tags,
+                  const std::string              &where)
+          : where(where)
+        {
+          const std::size_t max_tag =
+            node_tags.empty()
+              ? 0
+              : *std::max_element(node_tags.begin(), node_tags.end());
+          dense = max_tag <= 4 * node_tags.size() + 1024;
+          if (dense)
+            {
+              dense_index.assign(max_tag + 1, no_node);
+              for (unsigned int i = 0; i < node_tags.size(); ++i)
+                dense_index[node_tags[i]] = i;
+            }
+          else
             for (unsigned int i = 0; i < node_tags.size(); ++i)
-              dense_index[node_tags[i]] = i;
-          }
-        else
-          for (unsigned int i = 0; i < node_tags.size(); ++i)
-            sparse_index[node_tags[i]] = i;
-        const auto node_index = [&](const std::size_t tag) {
+              sparse_index[node_tags[i]] = i;
+        }
+
+        /**
+         * The index of the node with @p tag; throws if the mesh defines no
+         * such node.
+         */
+        unsigned int
+        operator()(const std::size_t tag) const
+        {
           unsigned int i = no_node;
           if (dense)
             i = tag < dense_index.size() ? dense_index[tag] : no_node;
@@ -658,20 +662,59 @@ namespace Spall
                                      std::to_string(tag) +
                                      ", which the mesh does not define");
           return i;
-        };
+        }
 
-        const auto smallest_physical_tag = [](const int d, const int tag) {
-          std::vector<int> physical_tags;
-          gmsh::model::getPhysicalGroupsForEntity(d, tag, physical_tags);
-          return physical_tags.empty()
-                   ? -1
-                   : *std::min_element(physical_tags.begin(),
-                                       physical_tags.end());
-        };
+      private:
+        static constexpr unsigned int no_node =
+          std::numeric_limits<unsigned>::max();
 
-        gmsh::vectorpair physical_groups;
-        gmsh::model::getPhysicalGroups(physical_groups, dim);
-        const bool only_physical = !physical_groups.empty();
+        std::string                                   where;
+        bool                                          dense = true;
+        std::vector<unsigned int>                     dense_index;
+        std::unordered_map<std::size_t, unsigned int> sparse_index;
+      };
+
+      /**
+       * The nodes of the current gmsh model into mesh.nodes, in gmsh's
+       * order; returns their tags.
+       */
+      std::vector<std::size_t>
+      read_nodes(GmshMesh &mesh)
+      {
+        std::vector<std::size_t> node_tags;
+        std::vector<double>      coordinates, parametric;
+        gmsh::model::mesh::getNodes(
+          node_tags, coordinates, parametric, -1, -1, false, false);
+        mesh.nodes.resize(node_tags.size());
+        for (unsigned int i = 0; i < node_tags.size(); ++i)
+          mesh.nodes[i] = Point<3>(coordinates[3 * i],
+                                   coordinates[3 * i + 1],
+                                   coordinates[3 * i + 2]);
+        return node_tags;
+      }
+
+      /**
+       * The smallest tag of the physical groups that gmsh entity (@p d,
+       * @p tag) belongs to, or -1 if none.
+       */
+      int
+      smallest_physical_tag(const int d, const int tag)
+      {
+        std::vector<int> physical_tags;
+        gmsh::model::getPhysicalGroupsForEntity(d, tag, physical_tags);
+        return physical_tags.empty() ? -1
+                                     : *std::min_element(physical_tags.begin(),
+                                                         physical_tags.end());
+      }
+
+      /**
+       * The names of the physical groups of dimension mesh.dim (materials)
+       * and mesh.dim - 1 (boundaries) that have one.
+       */
+      void
+      read_physical_names(GmshMesh &mesh)
+      {
+        const int dim = mesh.dim;
         for (const int d : {dim, dim - 1})
           {
             gmsh::vectorpair groups;
@@ -685,6 +728,135 @@ namespace Spall
                             : mesh.boundary_names)[group.second] = name;
               }
           }
+      }
+
+      /**
+       * Orient the cells [@p first_cell, mesh.n_cells()) of one gmsh entity
+       * positively, given that @p n_positive of them are positive and
+       * @p first_negative is the tag of the first negative one (0 if none).
+       * gmsh meshes an entity with one orientation: if every cell is
+       * negative the entity is mirrored and its cells are renumbered; cells
+       * of both signs mean a folded mesh, which is refused.
+       */
+      void
+      orient_entity_cells(GmshMesh          &mesh,
+                          const unsigned int first_cell,
+                          const unsigned int n_positive,
+                          const std::size_t  first_negative,
+                          const std::string &where)
+      {
+        const int dim = mesh.dim;
+        if (first_negative != 0 && n_positive > 0)
+          {
+            const unsigned int c = std::find(mesh.cell_tag.begin() + first_cell,
+                                             mesh.cell_tag.end(),
+                                             first_negative) -
+                                   mesh.cell_tag.begin();
+            throw std::runtime_error(
+              where + ": " + mesh.cell_description(c) +
+              " is inverted (negative Jacobian determinant, unlike " +
+              std::to_string(n_positive) + " of the " +
+              std::to_string(mesh.n_cells() - first_cell) +
+              " elements of its gmsh entity)");
+          }
+        if (first_negative != 0) // the whole entity is mirrored
+          for (unsigned int c = first_cell; c < mesh.n_cells(); ++c)
+            {
+              const std::vector<unsigned int> &reversed =
+                find_cell_type(mesh.cell_type[c], dim)->reversed;
+              unsigned int *v = &mesh.cell_nodes[mesh.cell_node_start[c]];
+              std::array<unsigned int, 8> old;
+              std::copy(v, v + reversed.size(), old.begin());
+              for (unsigned int k = 0; k < reversed.size(); ++k)
+                v[k] = old[reversed[k]];
+            }
+      }
+
+      /**
+       * Append the cells of dimension mesh.dim of gmsh entity @p entity_tag
+       * to @p mesh, with material id @p material, each checked to be
+       * neither degenerate nor folded; then orient them all positively
+       * (orient_entity_cells()).
+       */
+      void
+      read_entity_cells(GmshMesh          &mesh,
+                        const int          entity_tag,
+                        const unsigned int material,
+                        const NodeIndex   &node_index,
+                        const std::string &where)
+      {
+        const int                             dim = mesh.dim;
+        std::vector<int>                      types;
+        std::vector<std::vector<std::size_t>> element_tags, element_nodes;
+        gmsh::model::mesh::getElements(
+          types, element_tags, element_nodes, dim, entity_tag);
+
+        const unsigned int first_cell     = mesh.n_cells();
+        unsigned int       n_positive     = 0;
+        std::size_t        first_negative = 0;
+        for (unsigned int t = 0; t < types.size(); ++t)
+          {
+            const CellTypeData *data = find_cell_type(types[t], dim);
+            if (data == nullptr)
+              throw std::runtime_error(
+                where + " contains elements of type '" +
+                gmsh_type_name(types[t]) + "' (gmsh type " +
+                std::to_string(types[t]) + "), which read_gmsh_mesh<" +
+                std::to_string(dim) + "> does not support; it reads linear " +
+                (dim == 2 ? "triangles and quadrilaterals"
+                          : "tetrahedra, hexahedra, prisms and pyramids"));
+            const GmshCellType &type = data->type;
+            const unsigned int  n    = type.n_vertices;
+            for (unsigned int e = 0; e < element_tags[t].size(); ++e)
+              {
+                std::array<Point<3>, 8>     x;
+                std::array<unsigned int, 8> local;
+                for (unsigned int k = 0; k < n; ++k)
+                  {
+                    local[k] = node_index(element_nodes[t][n * e + k]);
+                    x[k]     = mesh.nodes[local[k]];
+                  }
+                std::string problem;
+                const int   sign = orientation(*data, x.data(), problem);
+                if (sign == 0)
+                  throw std::runtime_error(
+                    where + ": " +
+                    describe_cell(element_tags[t][e],
+                                  type,
+                                  vertex_mean(x.data(), n)) +
+                    " " + problem);
+                if (sign > 0)
+                  ++n_positive;
+                else if (first_negative == 0)
+                  first_negative = element_tags[t][e];
+                mesh.cell_type.push_back(type.gmsh_type);
+                mesh.cell_nodes.insert(mesh.cell_nodes.end(),
+                                       local.begin(),
+                                       local.begin() + n);
+                mesh.cell_node_start.push_back(mesh.cell_nodes.size());
+                mesh.cell_tag.push_back(element_tags[t][e]);
+                mesh.material_id.push_back(material);
+              }
+          }
+
+        orient_entity_cells(
+          mesh, first_cell, n_positive, first_negative, where);
+      }
+
+      /**
+       * The cells of dimension mesh.dim of every gmsh entity, or only of
+       * those in a physical group if the model has any (material id: the
+       * smallest tag of the entity's groups, 0 without groups).
+       */
+      void
+      read_cells(GmshMesh          &mesh,
+                 const NodeIndex   &node_index,
+                 const std::string &where)
+      {
+        const int        dim = mesh.dim;
+        gmsh::vectorpair physical_groups;
+        gmsh::model::getPhysicalGroups(physical_groups, dim);
+        const bool only_physical = !physical_groups.empty();
 
         gmsh::vectorpair entities;
         gmsh::model::getEntities(entities, dim);
@@ -695,114 +867,47 @@ namespace Spall
             if (only_physical && physical < 0)
               continue;
             const unsigned int material = physical < 0 ? 0 : physical;
-
-            std::vector<int>                      types;
-            std::vector<std::vector<std::size_t>> element_tags, element_nodes;
-            gmsh::model::mesh::getElements(
-              types, element_tags, element_nodes, dim, entity.second);
-
-            const unsigned int first_cell     = mesh.n_cells();
-            unsigned int       n_positive     = 0;
-            std::size_t        first_negative = 0;
-            for (unsigned int t = 0; t < types.size(); ++t)
-              {
-                const CellTypeData *data = find_cell_type(types[t], dim);
-                if (data == nullptr)
-                  throw std::runtime_error(
-                    where + " contains elements of type '" +
-                    gmsh_type_name(types[t]) + "' (gmsh type " +
-                    std::to_string(types[t]) + "), which read_gmsh_mesh<" +
-                    std::to_string(dim) +
-                    "> does not support; it reads linear " +
-                    (dim == 2 ? "triangles and quadrilaterals"
-                              : "tetrahedra, hexahedra, prisms and pyramids"));
-                const GmshCellType &type = data->type;
-                const unsigned int  n    = type.n_vertices;
-                for (unsigned int e = 0; e < element_tags[t].size(); ++e)
-                  {
-                    std::array<Point<3>, 8>     x;
-                    std::array<unsigned int, 8> local;
-                    for (unsigned int k = 0; k < n; ++k)
-                      {
-                        local[k] = node_index(element_nodes[t][n * e + k]);
-                        x[k]     = mesh.nodes[local[k]];
-                      }
-                    std::string problem;
-                    const int   sign = orientation(*data, x.data(), problem);
-                    if (sign == 0)
-                      throw std::runtime_error(
-                        where + ": " +
-                        describe_cell(element_tags[t][e],
-                                      type,
-                                      vertex_mean(x.data(), n)) +
-                        " " + problem);
-                    if (sign > 0)
-                      ++n_positive;
-                    else if (first_negative == 0)
-                      first_negative = element_tags[t][e];
-                    mesh.cell_type.push_back(type.gmsh_type);
-                    mesh.cell_nodes.insert(mesh.cell_nodes.end(),
-                                           local.begin(),
-                                           local.begin() + n);
-                    mesh.cell_node_start.push_back(mesh.cell_nodes.size());
-                    mesh.cell_tag.push_back(element_tags[t][e]);
-                    mesh.material_id.push_back(material);
-                  }
-              }
-
-            if (first_negative != 0 && n_positive > 0)
-              {
-                const unsigned int c =
-                  std::find(mesh.cell_tag.begin() + first_cell,
-                            mesh.cell_tag.end(),
-                            first_negative) -
-                  mesh.cell_tag.begin();
-                throw std::runtime_error(
-                  where + ": " + mesh.cell_description(c) +
-                  " is inverted (negative Jacobian determinant, unlike " +
-                  std::to_string(n_positive) + " of the " +
-                  std::to_string(mesh.n_cells() - first_cell) +
-                  " elements of its gmsh entity)");
-              }
-            if (first_negative != 0) // the whole entity is mirrored
-              for (unsigned int c = first_cell; c < mesh.n_cells(); ++c)
-                {
-                  const std::vector<unsigned int> &reversed =
-                    find_cell_type(mesh.cell_type[c], dim)->reversed;
-                  unsigned int *v = &mesh.cell_nodes[mesh.cell_node_start[c]];
-                  std::array<unsigned int, 8> old;
-                  std::copy(v, v + reversed.size(), old.begin());
-                  for (unsigned int k = 0; k < reversed.size(); ++k)
-                    v[k] = old[reversed[k]];
-                }
+            read_entity_cells(mesh, entity.second, material, node_index, where);
           }
         if (mesh.n_cells() == 0)
           throw std::runtime_error(
             where + " has no elements of dimension " + std::to_string(dim) +
             (only_physical ? " in a physical group" : ""));
+      }
 
-        if (dim == 2)
-          {
-            const double big = std::numeric_limits<double>::max();
-            Point<3>     low(big, big, big), high(-big, -big, -big);
-            for (const unsigned int i : mesh.cell_nodes)
-              for (unsigned int d = 0; d < 3; ++d)
-                {
-                  low[d]  = std::min(low[d], mesh.nodes[i][d]);
-                  high[d] = std::max(high[d], mesh.nodes[i][d]);
-                }
-            const double extent = std::max(high[0] - low[0], high[1] - low[1]);
-            if (high[2] - low[2] > 1e-10 * extent)
-              throw std::runtime_error(
-                where +
-                ": the 2D mesh does not lie in a plane z = const (z "
-                "ranges over [" +
-                std::to_string(low[2]) + ", " + std::to_string(high[2]) + "])");
-          }
+      /**
+       * Throws unless the nodes of the cells of a 2D @p mesh lie in a plane
+       * z = const, to round-off relative to its extent.
+       */
+      void
+      check_planar(const GmshMesh &mesh, const std::string &where)
+      {
+        const double big = std::numeric_limits<double>::max();
+        Point<3>     low(big, big, big), high(-big, -big, -big);
+        for (const unsigned int i : mesh.cell_nodes)
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              low[d]  = std::min(low[d], mesh.nodes[i][d]);
+              high[d] = std::max(high[d], mesh.nodes[i][d]);
+            }
+        const double extent = std::max(high[0] - low[0], high[1] - low[1]);
+        if (high[2] - low[2] > 1e-10 * extent)
+          throw std::runtime_error(
+            where +
+            ": the 2D mesh does not lie in a plane z = const (z "
+            "ranges over [" +
+            std::to_string(low[2]) + ", " + std::to_string(high[2]) + "])");
+      }
 
-        // Boundary ids from the physical groups of (dim-1) entities; an
-        // element in several groups (or entities) is listed once, with the
-        // smallest tag.
+      /**
+       * Boundary ids from the physical groups of (dim-1) entities; an
+       * element in several groups (or entities) is listed once, with the
+       * smallest tag.
+       */
+      void
+      read_boundary_faces(GmshMesh &mesh, const NodeIndex &node_index)
+      {
+        const int                       dim = mesh.dim;
         std::map<FaceKey, unsigned int> face_index;
         mesh.face_node_start.push_back(0);
         gmsh::vectorpair boundary_entities;
@@ -855,6 +960,28 @@ namespace Spall
                   }
               }
           }
+      }
+
+      /**
+       * Reads the cells of dimension dim, their nodes and the tagged
+       * boundary faces from the current gmsh model.
+       */
+      template <int dim>
+      GmshMesh
+      read_model(const std::string &source)
+      {
+        const std::string where = "'" + source + "'";
+        check_no_higher_dimension(dim, where);
+
+        GmshMesh mesh;
+        mesh.dim    = dim;
+        mesh.source = source;
+        const NodeIndex node_index(read_nodes(mesh), where);
+        read_physical_names(mesh);
+        read_cells(mesh, node_index, where);
+        if (dim == 2)
+          check_planar(mesh, where);
+        read_boundary_faces(mesh, node_index);
         return mesh;
       }
 
