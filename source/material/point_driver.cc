@@ -136,6 +136,14 @@ namespace Spall
         });
       }
 
+      bool
+      all_finite(const std::vector<double> &v)
+      {
+        return std::all_of(v.begin(), v.end(), [](const double x) {
+          return std::isfinite(x);
+        });
+      }
+
       double
       max_abs(const std::vector<double> &v)
       {
@@ -171,15 +179,82 @@ namespace Spall
 
 
 
-    void
-    PointDriver::evaluate(const std::array<double, 6> &voigt_strain,
-                          const double                 dt,
-                          std::array<double, 6>       &voigt_stress,
-                          std::vector<double>         &new_state,
-                          Tensor2                     &new_P) const
+    /**
+     * The stress-controlled components of one step: which they are, their
+     * targets, and when their residual counts as zero.
+     */
+    class PointDriver::StressControl
     {
-      const Tensor2 new_F = deformation_gradient_of(voigt_strain);
-      new_state           = state_variables;
+    public:
+      StressControl(const PointLoading &loading, const double stiffness_scale)
+        : target(loading.stress_value)
+        , stiffness_scale(stiffness_scale)
+      {
+        for (unsigned int c = 0; c < 6; ++c)
+          if (loading.stress_controlled[c])
+            controlled.push_back(c);
+        for (const unsigned int c : controlled)
+          target_scale = std::max(target_scale, std::abs(target[c]));
+      }
+
+      /** Number of stress-controlled components. */
+      std::size_t
+      size() const
+      {
+        return controlled.size();
+      }
+
+      /** The Voigt index of stress-controlled component @p k. */
+      unsigned int
+      component(const std::size_t k) const
+      {
+        return controlled[k];
+      }
+
+      /** Target stress of Voigt component @p c. Units: Pa. */
+      double
+      target_of(const unsigned int c) const
+      {
+        return target[c];
+      }
+
+      /** Stress minus target of each controlled component of @p sigma. */
+      std::vector<double>
+      residual(const std::array<double, 6> &sigma) const
+      {
+        std::vector<double> r(size());
+        for (std::size_t k = 0; k < size(); ++k)
+          r[k] = sigma[controlled[k]] - target[controlled[k]];
+        return r;
+      }
+
+      /**
+       * The residual below which the step has converged: relative to the
+       * stress level of @p sigma and the targets, with an absolute floor.
+       */
+      double
+      tolerance(const std::array<double, 6> &sigma) const
+      {
+        double scale = target_scale;
+        for (const double v : sigma)
+          scale = std::max(scale, std::abs(v));
+        return relative_tolerance * scale + strain_tolerance * stiffness_scale;
+      }
+
+    private:
+      std::vector<unsigned int> controlled;
+      std::array<double, 6>     target;
+      double                    target_scale = 0.;
+      double                    stiffness_scale;
+    };
+
+
+
+    void
+    PointDriver::evaluate(Iterate &x, const double dt) const
+    {
+      const Tensor2 new_F = deformation_gradient_of(x.strain);
+      x.state             = state_variables;
 
       PointBatch batch;
       batch.n                     = 1;
@@ -187,11 +262,38 @@ namespace Spall
       batch.F_old                 = &F;
       batch.dt                    = dt;
       batch.characteristic_length = &characteristic_length;
-      batch.state = new_state.empty() ? nullptr : new_state.data();
-      batch.P     = &new_P;
+      batch.state                 = x.state.empty() ? nullptr : x.state.data();
+      batch.P                     = &x.P;
       model.update(batch);
 
-      voigt_stress = voigt_of(cauchy_of(new_P, new_F));
+      x.stress = voigt_of(cauchy_of(x.P, new_F));
+    }
+
+
+
+    void
+    PointDriver::evaluate_or_throw(Iterate &x, const double dt) const
+    {
+      try
+        {
+          evaluate(x, dt);
+        }
+      catch (const std::exception &error)
+        {
+          throw std::runtime_error(
+            where(dt) + ": the material update failed: " + error.what());
+        }
+    }
+
+
+
+    std::string
+    PointDriver::where(const double dt) const
+    {
+      std::ostringstream s;
+      s << "material point at time " << current_time + dt << " s (step of "
+        << dt << " s from " << current_time << " s)";
+      return s.str();
     }
 
 
@@ -203,47 +305,46 @@ namespace Spall
         throw std::invalid_argument("PointDriver::step: the time step must "
                                     "be finite and > 0 (s).");
 
-      const double end_time = current_time + dt;
-      const auto   where    = [&]() {
-        std::ostringstream s;
-        s << "material point at time " << end_time << " s (step of " << dt
-          << " s from " << current_time << " s)";
-        return s.str();
-      };
-
       const std::array<double, 6> eps_n = voigt_strain;
-      std::array<double, 6>       eps   = eps_n;
-      std::vector<unsigned int>   controlled;
+      const StressControl         control(loading, stiffness_scale);
+      Iterate                     x = first_iterate(loading, control, dt);
+      if (control.size() > 0)
+        {
+          bool converged = newton(control, dt, x);
+          if (!converged && all_finite(control.residual(x.stress)))
+            converged = bracket(control, eps_n, dt, x);
+          if (!converged)
+            throw_not_converged(control, dt, x);
+        }
+
+      for (unsigned int c = 0; c < 6; ++c)
+        last_strain_rate[c] = (x.strain[c] - eps_n[c]) / dt;
+      voigt_strain    = x.strain;
+      F               = deformation_gradient_of(x.strain);
+      P               = x.P;
+      state_variables = std::move(x.state);
+      current_time    = current_time + dt;
+    }
+
+
+
+    PointDriver::Iterate
+    PointDriver::first_iterate(const PointLoading  &loading,
+                               const StressControl &control,
+                               const double         dt) const
+    {
+      // The stress-controlled components continue at the strain rate of
+      // the last step.
+      Iterate x;
+      x.strain = voigt_strain;
       for (unsigned int c = 0; c < 6; ++c)
         if (loading.stress_controlled[c])
-          {
-            controlled.push_back(c);
-            // First iterate: continue at the strain rate of the last step.
-            eps[c] += last_strain_rate[c] * dt;
-          }
+          x.strain[c] += last_strain_rate[c] * dt;
         else
-          eps[c] += loading.strain_rate[c] * dt;
-
-      std::array<double, 6> sigma;
-      std::vector<double>   new_state;
-      Tensor2               new_P;
-      const auto evaluate_or_throw = [&](const std::array<double, 6> &e,
-                                         std::array<double, 6>       &s,
-                                         std::vector<double>         &q,
-                                         Tensor2                     &p) {
-        try
-          {
-            evaluate(e, dt, s, q, p);
-          }
-        catch (const std::exception &error)
-          {
-            throw std::runtime_error(
-              where() + ": the material update failed: " + error.what());
-          }
-      };
+          x.strain[c] += loading.strain_rate[c] * dt;
       try
         {
-          evaluate(eps, dt, sigma, new_state, new_P);
+          evaluate(x, dt);
         }
       catch (const std::exception &)
         {
@@ -251,231 +352,218 @@ namespace Spall
           // point); start from the strain at t_n instead. Without
           // stress-controlled components this repeats the failure, now
           // reported with the time.
-          for (const unsigned int c : controlled)
-            eps[c] = eps_n[c];
-          evaluate_or_throw(eps, sigma, new_state, new_P);
+          for (std::size_t k = 0; k < control.size(); ++k)
+            x.strain[control.component(k)] = voigt_strain[control.component(k)];
+          evaluate_or_throw(x, dt);
         }
+      return x;
+    }
 
-      const std::size_t n = controlled.size();
-      if (n > 0)
+
+
+    bool
+    PointDriver::newton(const StressControl &control,
+                        const double         dt,
+                        Iterate             &x) const
+    {
+      std::vector<double> r = control.residual(x.stress);
+      for (unsigned int iteration = 0; iteration <= max_newton_iterations;
+           ++iteration)
         {
-          double target_scale = 0.;
-          for (const unsigned int c : controlled)
-            target_scale =
-              std::max(target_scale, std::abs(loading.stress_value[c]));
+          if (!all_finite(r))
+            return false;
+          if (max_abs(r) <= control.tolerance(x.stress))
+            return true;
+          if (iteration == max_newton_iterations)
+            return false;
+          std::vector<double> delta;
+          if (!newton_direction(control, dt, x, r, delta))
+            return false;
+          if (!line_search(control, dt, delta, max_abs(r), x))
+            return false;
+          r = control.residual(x.stress);
+        }
+      return false;
+    }
 
-          const auto residual_of = [&](const std::array<double, 6> &s) {
-            std::vector<double> r(n);
-            for (std::size_t k = 0; k < n; ++k)
-              r[k] = s[controlled[k]] - loading.stress_value[controlled[k]];
-            return r;
-          };
-          const auto tolerance_of = [&](const std::array<double, 6> &s) {
-            double scale = target_scale;
-            for (const double v : s)
-              scale = std::max(scale, std::abs(v));
-            return relative_tolerance * scale +
-                   strain_tolerance * stiffness_scale;
-          };
 
-          std::vector<double> r         = residual_of(sigma);
-          bool                converged = false;
-          for (unsigned int iteration = 0; iteration <= max_newton_iterations;
-               ++iteration)
+
+    bool
+    PointDriver::newton_direction(const StressControl       &control,
+                                  const double               dt,
+                                  const Iterate             &x,
+                                  const std::vector<double> &r,
+                                  std::vector<double>       &delta) const
+    {
+      // Forward-difference tangent d sigma_controlled / d eps_controlled.
+      const std::size_t   n = control.size();
+      std::vector<double> tangent(n * n);
+      for (std::size_t k = 0; k < n; ++k)
+        {
+          Iterate h;
+          h.strain = x.strain;
+          h.strain[control.component(k)] += tangent_perturbation;
+          evaluate_or_throw(h, dt);
+          for (std::size_t i = 0; i < n; ++i)
+            tangent[i * n + k] = (h.stress[control.component(i)] -
+                                  x.stress[control.component(i)]) /
+                                 tangent_perturbation;
+        }
+      std::vector<double> minus_r(n);
+      for (std::size_t k = 0; k < n; ++k)
+        minus_r[k] = -r[k];
+      return solve(tangent, minus_r, delta);
+    }
+
+
+
+    bool
+    PointDriver::line_search(const StressControl       &control,
+                             const double               dt,
+                             const std::vector<double> &delta,
+                             const double               norm,
+                             Iterate                   &x) const
+    {
+      // Backtrack until the residual decreases: a softening model may
+      // overshoot with the full step.
+      double alpha = 1.;
+      for (unsigned int h = 0; h <= max_line_search_halvings; ++h, alpha *= 0.5)
+        {
+          Iterate trial;
+          trial.strain = x.strain;
+          for (std::size_t k = 0; k < control.size(); ++k)
+            trial.strain[control.component(k)] += alpha * delta[k];
+          try
             {
-              if (!std::all_of(r.begin(), r.end(), [](const double v) {
-                    return std::isfinite(v);
-                  }))
-                break;
-              if (max_abs(r) <= tolerance_of(sigma))
-                {
-                  converged = true;
-                  break;
-                }
-              if (iteration == max_newton_iterations)
-                break;
-
-              // Forward-difference tangent d sigma_controlled / d
-              // eps_controlled.
-              std::vector<double> tangent(n * n);
-              for (std::size_t k = 0; k < n; ++k)
-                {
-                  std::array<double, 6> eps_h = eps;
-                  eps_h[controlled[k]] += tangent_perturbation;
-                  std::array<double, 6> sigma_h;
-                  std::vector<double>   state_h;
-                  Tensor2               P_h;
-                  evaluate_or_throw(eps_h, sigma_h, state_h, P_h);
-                  for (std::size_t i = 0; i < n; ++i)
-                    tangent[i * n + k] =
-                      (sigma_h[controlled[i]] - sigma[controlled[i]]) /
-                      tangent_perturbation;
-                }
-              std::vector<double> minus_r(n), delta;
-              for (std::size_t k = 0; k < n; ++k)
-                minus_r[k] = -r[k];
-              if (!solve(tangent, minus_r, delta))
-                break;
-
-              // Backtrack until the residual decreases: a softening model
-              // may overshoot with the full step.
-              const double norm  = max_abs(r);
-              bool         moved = false;
-              double       alpha = 1.;
-              for (unsigned int h = 0; h <= max_line_search_halvings;
-                   ++h, alpha *= 0.5)
-                {
-                  std::array<double, 6> eps_trial = eps;
-                  for (std::size_t k = 0; k < n; ++k)
-                    eps_trial[controlled[k]] += alpha * delta[k];
-                  std::array<double, 6> sigma_trial;
-                  std::vector<double>   state_trial;
-                  Tensor2               P_trial;
-                  try
-                    {
-                      evaluate(
-                        eps_trial, dt, sigma_trial, state_trial, P_trial);
-                    }
-                  catch (const std::exception &)
-                    {
-                      continue; // e.g. inverted: try a shorter step
-                    }
-                  const std::vector<double> r_trial = residual_of(sigma_trial);
-                  if (max_abs(r_trial) < norm)
-                    {
-                      eps       = eps_trial;
-                      sigma     = sigma_trial;
-                      new_state = std::move(state_trial);
-                      new_P     = P_trial;
-                      r         = r_trial;
-                      moved     = true;
-                      break;
-                    }
-                }
-              if (!moved)
-                break;
+              evaluate(trial, dt);
             }
-
-          if (!converged && std::all_of(r.begin(), r.end(), [](const double v) {
-                return std::isfinite(v);
-              }))
+          catch (const std::exception &)
             {
-              // Newton stalls where the residual is not monotone along its
-              // direction: at the compressive peak of a damage model the
-              // lateral stress has a local extremum in the lateral strain
-              // (damage grows with the lateral expansion) and equilibrium
-              // jumps to a far branch, which the descent-only line search
-              // cannot reach. Move every controlled strain against the sign
-              // of its residual by a step doubled until the sum of the
-              // signed residuals changes sign, then bisect. For the
-              // symmetric lateral components of a uniaxial path this is
-              // the bracketing of one scalar.
-              // Start from the controlled strains of t_n, not from the last
-              // Newton iterate: that keeps components that are equal by
-              // symmetry equal (the iterates may have split them).
-              std::array<double, 6> eps_0 = eps;
-              for (const unsigned int c : controlled)
-                eps_0[c] = eps_n[c];
-              std::array<double, 6> eps_t, sigma_t;
-              std::vector<double>   state_t;
-              Tensor2               P_t;
-              evaluate_or_throw(eps_0, sigma_t, state_t, P_t);
-              // Components already in balance there (the shears of a
-              // uniaxial path) stay put.
-              const std::vector<double> r_0       = residual_of(sigma_t);
-              const double              tolerance = tolerance_of(sigma_t);
-              std::vector<double>       sign(n, 0.);
-              for (std::size_t k = 0; k < n; ++k)
-                if (std::abs(r_0[k]) > tolerance)
-                  sign[k] = r_0[k] > 0. ? 1. : -1.;
-              // The summed signed residual at distance t, or false if the
-              // model fails there.
-              const auto signed_residual_at = [&](const double t, double &g) {
-                eps_t = eps_0;
-                for (std::size_t k = 0; k < n; ++k)
-                  eps_t[controlled[k]] -= sign[k] * t;
-                try
-                  {
-                    evaluate(eps_t, dt, sigma_t, state_t, P_t);
-                  }
-                catch (const std::exception &)
-                  {
-                    return false;
-                  }
-                const std::vector<double> r_t = residual_of(sigma_t);
-                g                             = 0.;
-                for (std::size_t k = 0; k < n; ++k)
-                  g += sign[k] * r_t[k];
-                return true;
-              };
-              double step_length = 0.;
-              for (unsigned int c = 0; c < 6; ++c)
-                step_length =
-                  std::max(step_length, std::abs(eps[c] - eps_n[c]));
-              step_length    = 1e-3 * step_length + 1e-12;
-              double       a = 0., b = 0., g_b = 1.;
-              bool         bracketed = false;
-              unsigned int doubling  = 0;
-              for (; doubling < 60; ++doubling, step_length *= 2.)
-                {
-                  b = a + step_length;
-                  if (!signed_residual_at(b, g_b))
-                    break;
-                  if (g_b <= 0.)
-                    {
-                      bracketed = true;
-                      break;
-                    }
-                  a = b;
-                }
-              for (unsigned int k = 0; bracketed && k < 200; ++k)
-                {
-                  const double t = 0.5 * (a + b);
-                  double       g = 0.;
-                  if (!signed_residual_at(t, g))
-                    break;
-                  const std::vector<double> r_t = residual_of(sigma_t);
-                  if (max_abs(r_t) <= tolerance_of(sigma_t))
-                    {
-                      eps       = eps_t;
-                      sigma     = sigma_t;
-                      new_state = state_t;
-                      new_P     = P_t;
-                      r         = r_t;
-                      converged = true;
-                      break;
-                    }
-                  (g > 0. ? a : b) = t;
-                }
+              continue; // e.g. inverted: try a shorter step
             }
-
-          if (!converged)
+          if (max_abs(control.residual(trial.stress)) < norm)
             {
-              std::size_t worst = 0;
-              for (std::size_t k = 1; k < n; ++k)
-                if (!(std::abs(r[k]) <= std::abs(r[worst])))
-                  worst = k;
-              const unsigned int c = controlled[worst];
-              std::ostringstream message;
-              message << where()
-                      << ": Newton's method did not converge on the "
-                         "stress-controlled component "
-                      << component_names[c] << " (target "
-                      << loading.stress_value[c] << " Pa, stress reached "
-                      << sigma[c] << " Pa, strain " << eps[c]
-                      << "); the target may lie beyond the strength of the "
-                         "material, or the step may be too large.";
-              throw std::runtime_error(message.str());
+              x = std::move(trial);
+              return true;
             }
         }
+      return false;
+    }
 
+
+
+    bool
+    PointDriver::bracket(const StressControl         &control,
+                         const std::array<double, 6> &eps_n,
+                         const double                 dt,
+                         Iterate                     &x) const
+    {
+      // Newton stalls where the residual is not monotone along its
+      // direction: at the compressive peak of a damage model the lateral
+      // stress has a local extremum in the lateral strain (damage grows
+      // with the lateral expansion) and equilibrium jumps to a far branch,
+      // which the descent-only line search cannot reach. Move every
+      // controlled strain against the sign of its residual by a step
+      // doubled until the sum of the signed residuals changes sign, then
+      // bisect. For the symmetric lateral components of a uniaxial path
+      // this is the bracketing of one scalar.
+      // Start from the controlled strains of t_n, not from the last Newton
+      // iterate: that keeps components that are equal by symmetry equal
+      // (the iterates may have split them).
+      const std::size_t     n     = control.size();
+      std::array<double, 6> eps_0 = x.strain;
+      for (std::size_t k = 0; k < n; ++k)
+        eps_0[control.component(k)] = eps_n[control.component(k)];
+      Iterate t;
+      t.strain = eps_0;
+      evaluate_or_throw(t, dt);
+      // Components already in balance there (the shears of a uniaxial
+      // path) stay put.
+      const std::vector<double> r_0       = control.residual(t.stress);
+      const double              tolerance = control.tolerance(t.stress);
+      std::vector<double>       sign(n, 0.);
+      for (std::size_t k = 0; k < n; ++k)
+        if (std::abs(r_0[k]) > tolerance)
+          sign[k] = r_0[k] > 0. ? 1. : -1.;
+      // The summed signed residual at distance s, or false if the model
+      // fails there.
+      const auto signed_residual_at = [&](const double s, double &g) {
+        t.strain = eps_0;
+        for (std::size_t k = 0; k < n; ++k)
+          t.strain[control.component(k)] -= sign[k] * s;
+        try
+          {
+            evaluate(t, dt);
+          }
+        catch (const std::exception &)
+          {
+            return false;
+          }
+        const std::vector<double> r_t = control.residual(t.stress);
+        g                             = 0.;
+        for (std::size_t k = 0; k < n; ++k)
+          g += sign[k] * r_t[k];
+        return true;
+      };
+      double step_length = 0.;
       for (unsigned int c = 0; c < 6; ++c)
-        last_strain_rate[c] = (eps[c] - eps_n[c]) / dt;
-      voigt_strain    = eps;
-      F               = deformation_gradient_of(eps);
-      P               = new_P;
-      state_variables = std::move(new_state);
-      current_time    = end_time;
+        step_length = std::max(step_length, std::abs(x.strain[c] - eps_n[c]));
+      step_length    = 1e-3 * step_length + 1e-12;
+      double       a = 0., b = 0., g_b = 1.;
+      bool         bracketed = false;
+      unsigned int doubling  = 0;
+      for (; doubling < 60; ++doubling, step_length *= 2.)
+        {
+          b = a + step_length;
+          if (!signed_residual_at(b, g_b))
+            break;
+          if (g_b <= 0.)
+            {
+              bracketed = true;
+              break;
+            }
+          a = b;
+        }
+      for (unsigned int k = 0; bracketed && k < 200; ++k)
+        {
+          const double s = 0.5 * (a + b);
+          double       g = 0.;
+          if (!signed_residual_at(s, g))
+            break;
+          if (max_abs(control.residual(t.stress)) <=
+              control.tolerance(t.stress))
+            {
+              x = t;
+              return true;
+            }
+          (g > 0. ? a : b) = s;
+        }
+      return false;
+    }
+
+
+
+    void
+    PointDriver::throw_not_converged(const StressControl &control,
+                                     const double         dt,
+                                     const Iterate       &x) const
+    {
+      const std::vector<double> r     = control.residual(x.stress);
+      std::size_t               worst = 0;
+      for (std::size_t k = 1; k < control.size(); ++k)
+        if (!(std::abs(r[k]) <= std::abs(r[worst])))
+          worst = k;
+      const unsigned int c = control.component(worst);
+      std::ostringstream message;
+      message << where(dt)
+              << ": Newton's method did not converge on the "
+                 "stress-controlled component "
+              << component_names[c] << " (target " << control.target_of(c)
+              << " Pa, stress reached " << x.stress[c] << " Pa, strain "
+              << x.strain[c]
+              << "); the target may lie beyond the strength of the "
+                 "material, or the step may be too large.";
+      throw std::runtime_error(message.str());
     }
 
 

@@ -4,6 +4,7 @@
 #include <spall/material/interface.h>
 
 #include <array>
+#include <string>
 #include <vector>
 
 namespace Spall
@@ -83,16 +84,88 @@ namespace Spall
       const std::vector<double> &state() const;
 
     private:
+      /** A candidate end of the step: a strain and the model's answer. */
+      struct Iterate
+      {
+        /** Strain, Voigt order. Dimensionless. */
+        std::array<double, 6> strain{};
+        /** Cauchy stress, Voigt order. Units: Pa. */
+        std::array<double, 6> stress{};
+        /** State variables at the end of the step. */
+        std::vector<double> state;
+        /** Nominal (first Piola-Kirchhoff) stress. Units: Pa. */
+        Tensor2 P;
+      };
+
+      /** The stress-controlled components of a step (point_driver.cc). */
+      class StressControl;
+
       /**
-       * Run the model from the committed state over @p dt to strain
-       * @p voigt_strain; write the Cauchy stress (Voigt) and the new state
-       * and nominal stress into the arguments.
+       * Run the model from the committed state over @p dt to the strain of
+       * @p x; write the stress, the new state and P into @p x.
        */
-      void evaluate(const std::array<double, 6> &voigt_strain,
-                    double                       dt,
-                    std::array<double, 6>       &voigt_stress,
-                    std::vector<double>         &new_state,
-                    Tensor2                     &new_P) const;
+      void evaluate(Iterate &x, double dt) const;
+
+      /** evaluate(), its failure reported with where(). */
+      void evaluate_or_throw(Iterate &x, double dt) const;
+
+      /** "material point at time ... s (step of ... s from ... s)". */
+      std::string where(double dt) const;
+
+      /**
+       * The first iterate of a step: the strain-controlled components at
+       * their rate, the stress-controlled ones continuing at the strain
+       * rate of the last step (or, if the model fails there, at their
+       * strain of t_n).
+       */
+      Iterate first_iterate(const PointLoading  &loading,
+                            const StressControl &control,
+                            double               dt) const;
+
+      /**
+       * Newton's method with a line search on the stress-controlled
+       * strains of @p x; true if the residual has converged. @p x is the
+       * last iterate either way.
+       */
+      bool newton(const StressControl &control, double dt, Iterate &x) const;
+
+      /**
+       * The Newton step @p delta for the residual @p r at @p x, with a
+       * forward-difference tangent; false if the tangent is singular.
+       */
+      bool newton_direction(const StressControl       &control,
+                            double                     dt,
+                            const Iterate             &x,
+                            const std::vector<double> &r,
+                            std::vector<double>       &delta) const;
+
+      /**
+       * Replace @p x by the first of x + delta, x + delta/2, ... whose
+       * residual is below @p norm; false if none is.
+       */
+      bool line_search(const StressControl       &control,
+                       double                     dt,
+                       const std::vector<double> &delta,
+                       double                     norm,
+                       Iterate                   &x) const;
+
+      /**
+       * Where Newton stalls: bracket the equilibrium along the signs of the
+       * residual from the strains of t_n (@p eps_n), then bisect; on
+       * success @p x is the converged iterate.
+       */
+      bool bracket(const StressControl         &control,
+                   const std::array<double, 6> &eps_n,
+                   double                       dt,
+                   Iterate                     &x) const;
+
+      /**
+       * The error of a step that did not converge, naming the component
+       * with the largest residual at @p x.
+       */
+      [[noreturn]] void throw_not_converged(const StressControl &control,
+                                            double               dt,
+                                            const Iterate       &x) const;
 
       const Interface &model;
       double           characteristic_length;
