@@ -162,92 +162,6 @@ valid, the others ran), 3 internal error.
 
 
 
-  /**
-   * `spall material-point [--set ...] FILE.prm`: the arguments after
-   * "material-point" in @p args.
-   */
-  int
-  material_point(const std::vector<std::string> &args)
-  {
-    const Spall::ParameterFileKind &kind =
-      Spall::Material::point_test_file_kind();
-    std::string                           file;
-    std::vector<std::string>              overrides;
-    std::unique_ptr<Spall::ParameterFile> parameters;
-    try
-      {
-        for (std::size_t i = 0; i < args.size(); ++i)
-          {
-            const std::string &arg = args[i];
-            if (arg == "--help" || arg == "-h")
-              {
-                std::cout << usage;
-                return 0;
-              }
-            if (arg == "--print-parameters")
-              {
-                dealii::ParameterHandler prm;
-                kind.declare_parameters(prm);
-                print_parameters(prm,
-                                 "a material-point file",
-                                 kind.listing_command,
-                                 std::cout);
-                return 0;
-              }
-            if (arg == "--set")
-              {
-                if (i + 1 >= args.size())
-                  throw Spall::InputError("", "option --set needs a value");
-                overrides.push_back(args[++i]);
-              }
-            else if (arg.rfind("--set=", 0) == 0)
-              overrides.push_back(arg.substr(6));
-            else if (!arg.empty() && arg[0] == '-')
-              throw Spall::InputError("",
-                                      "unknown option '" + arg +
-                                        "' of material-point (see spall "
-                                        "--help)");
-            else if (file.empty())
-              file = arg;
-            else
-              throw Spall::InputError("",
-                                      "more than one material-point file "
-                                      "given ('" +
-                                        file + "' and '" + arg + "')");
-          }
-        if (file.empty())
-          throw Spall::InputError("",
-                                  "material-point needs a parameter file: "
-                                  "spall material-point FILE.prm");
-
-        parameters =
-          std::make_unique<Spall::ParameterFile>(kind, file, overrides);
-        const Spall::Material::PointTestResult result =
-          Spall::Material::run_point_test(*parameters, std::cout, std::cerr);
-        if (!result.completed)
-          {
-            std::cerr << "spall material-point: the test failed "
-                      << result.message << "\n";
-            return 2;
-          }
-        return 0;
-      }
-    catch (const Spall::InputError &e)
-      {
-        std::cerr << "spall: "
-                  << (parameters ? parameters->describe(e)
-                                 : std::string("error: ") + e.what())
-                  << "\n";
-        return 1;
-      }
-    catch (const std::exception &e)
-      {
-        std::cerr << "spall: internal error: " << e.what() << "\n";
-        return 3;
-      }
-  }
-
-
   /** The value of --threads: a positive integer. */
   int
   parse_threads(const std::string &value)
@@ -271,51 +185,207 @@ valid, the others ran), 3 internal error.
 
 
   /**
+   * What the command line gives a command: its file, the --set overrides
+   * and --threads.
+   */
+  struct CommandArguments
+  {
+    std::string              file;
+    std::vector<std::string> overrides;
+    /** 0: not given (all cores). */
+    int threads = 0;
+    /** An option has done the command's work (--help, --print-...). */
+    bool done = false;
+  };
+
+
+
+  /** How a command reads its arguments, and the words of its errors. */
+  struct CommandSyntax
+  {
+    /** The command in "unknown option 'x' of compare": " of compare". */
+    std::string of_command;
+    /** Its file in "more than one scene file given": "scene file". */
+    std::string file_kind;
+    /** Whether "--threads N" is one of its options. */
+    bool with_threads;
+    /** The error if no file is given; empty: the file may be omitted. */
+    std::string missing_file;
+  };
+
+
+
+  /**
+   * Read the arguments @p args of a command of @p syntax: "--help" (prints
+   * the usage), the command's own options (@p own_option(arg, arguments)
+   * returns true if it took @p arg; it may set arguments.done), "--set"
+   * (repeatable), "--threads" and the file. Stops after an option that
+   * sets done. Throws InputError for anything else and for a missing file.
+   */
+  template <typename OwnOption>
+  CommandArguments
+  parse_arguments(const std::vector<std::string> &args,
+                  const CommandSyntax            &syntax,
+                  OwnOption                     &&own_option)
+  {
+    CommandArguments arguments;
+    for (std::size_t i = 0; i < args.size() && !arguments.done; ++i)
+      {
+        const std::string &arg  = args[i];
+        const auto         next = [&]() -> std::string {
+          if (i + 1 >= args.size())
+            throw Spall::InputError("", "option " + arg + " needs a value");
+          return args[++i];
+        };
+        if (arg == "--help" || arg == "-h")
+          {
+            std::cout << usage;
+            arguments.done = true;
+          }
+        else if (own_option(arg, arguments))
+          continue; // taken by the command's own option
+        else if (arg == "--set")
+          arguments.overrides.push_back(next());
+        else if (arg.rfind("--set=", 0) == 0)
+          arguments.overrides.push_back(arg.substr(6));
+        else if (syntax.with_threads && arg == "--threads")
+          arguments.threads = parse_threads(next());
+        else if (!arg.empty() && arg[0] == '-')
+          throw Spall::InputError("",
+                                  "unknown option '" + arg + "'" +
+                                    syntax.of_command + " (see spall --help)");
+        else if (arguments.file.empty())
+          arguments.file = arg;
+        else
+          throw Spall::InputError("",
+                                  "more than one " + syntax.file_kind +
+                                    " given ('" + arguments.file + "' and '" +
+                                    arg + "')");
+      }
+    if (!arguments.done && arguments.file.empty() &&
+        !syntax.missing_file.empty())
+      throw Spall::InputError("", syntax.missing_file);
+    return arguments;
+  }
+
+
+
+  /**
+   * The limit of --threads on TBB's threads while it lives; none for
+   * @p threads = 0.
+   */
+  std::unique_ptr<tbb::global_control>
+  limit_threads(const int threads)
+  {
+    if (threads > 0)
+      return std::make_unique<tbb::global_control>(
+        tbb::global_control::max_allowed_parallelism, threads);
+    return nullptr;
+  }
+
+
+
+  /**
+   * Run @p command and return its exit status, or that of the exception it
+   * throws: 1 for invalid input, described by @p file once the file has
+   * been read (so that the message names the line and entry), and 3, an
+   * internal error, for any other.
+   */
+  template <typename File, typename Command>
+  int
+  exit_status(const std::unique_ptr<File> &file, Command &&command)
+  {
+    try
+      {
+        return command();
+      }
+    catch (const Spall::InputError &e)
+      {
+        std::cerr << "spall: "
+                  << (file ? file->describe(e)
+                           : std::string("error: ") + e.what())
+                  << "\n";
+        return 1;
+      }
+    catch (const std::exception &e)
+      {
+        std::cerr << "spall: internal error: " << e.what() << "\n";
+        return 3;
+      }
+  }
+
+
+
+  /**
+   * `spall material-point [--set ...] FILE.prm`: the arguments after
+   * "material-point" in @p args.
+   */
+  int
+  material_point(const std::vector<std::string> &args)
+  {
+    const Spall::ParameterFileKind &kind =
+      Spall::Material::point_test_file_kind();
+    std::unique_ptr<Spall::ParameterFile> parameters;
+    return exit_status(parameters, [&]() {
+      const auto print_parameters_option = [&](const std::string &arg,
+                                               CommandArguments  &result) {
+        if (arg != "--print-parameters")
+          return false;
+        dealii::ParameterHandler prm;
+        kind.declare_parameters(prm);
+        print_parameters(prm,
+                         "a material-point file",
+                         kind.listing_command,
+                         std::cout);
+        result.done = true;
+        return true;
+      };
+      const CommandArguments arguments =
+        parse_arguments(args,
+                        {" of material-point",
+                         "material-point file",
+                         false,
+                         "material-point needs a parameter file: spall "
+                         "material-point FILE.prm"},
+                        print_parameters_option);
+      if (arguments.done)
+        return 0;
+
+      parameters = std::make_unique<Spall::ParameterFile>(kind,
+                                                          arguments.file,
+                                                          arguments.overrides);
+      const Spall::Material::PointTestResult result =
+        Spall::Material::run_point_test(*parameters, std::cout, std::cerr);
+      if (!result.completed)
+        {
+          std::cerr << "spall material-point: the test failed "
+                    << result.message << "\n";
+          return 2;
+        }
+      return 0;
+    });
+  }
+
+
+  /**
    * `spall compare [--set ...] [--threads N] SCENE.prm`: the arguments
    * after "compare" are @p args; @p argc and @p argv are for MPI.
    */
   int
   compare(const std::vector<std::string> &args, int &argc, char **&argv)
   {
-    std::string              file;
-    std::vector<std::string> overrides;
-    int                      threads = 0;
+    CommandArguments arguments;
     try
       {
-        for (std::size_t i = 0; i < args.size(); ++i)
-          {
-            const std::string &arg  = args[i];
-            auto               next = [&]() -> std::string {
-              if (i + 1 >= args.size())
-                throw Spall::InputError("", "option " + arg + " needs a value");
-              return args[++i];
-            };
-            if (arg == "--help" || arg == "-h")
-              {
-                std::cout << usage;
-                return 0;
-              }
-            if (arg == "--set")
-              overrides.push_back(next());
-            else if (arg.rfind("--set=", 0) == 0)
-              overrides.push_back(arg.substr(6));
-            else if (arg == "--threads")
-              threads = parse_threads(next());
-            else if (!arg.empty() && arg[0] == '-')
-              throw Spall::InputError("",
-                                      "unknown option '" + arg +
-                                        "' of compare (see spall --help)");
-            else if (file.empty())
-              file = arg;
-            else
-              throw Spall::InputError("",
-                                      "more than one scene file given ('" +
-                                        file + "' and '" + arg + "')");
-          }
-        if (file.empty())
-          throw Spall::InputError("",
-                                  "compare needs a scene file: spall compare "
-                                  "SCENE.prm");
+        arguments = parse_arguments(
+          args,
+          {" of compare",
+           "scene file",
+           true,
+           "compare needs a scene file: spall compare SCENE.prm"},
+          [](const std::string &, CommandArguments &) { return false; });
+        if (arguments.done)
+          return 0;
       }
     catch (const Spall::InputError &e)
       {
@@ -325,39 +395,26 @@ valid, the others ran), 3 internal error.
 
     dealii::Utilities::MPI::MPI_InitFinalize mpi(
       argc, argv, dealii::numbers::invalid_unsigned_int);
-    std::unique_ptr<tbb::global_control> thread_limit;
-    if (threads > 0)
-      thread_limit = std::make_unique<tbb::global_control>(
-        tbb::global_control::max_allowed_parallelism, threads);
-    try
-      {
-        const Spall::CompareResult result =
-          Spall::compare_scene(file, overrides, std::cout, std::cerr);
-        if (result.any_failed())
-          {
-            for (const Spall::ComparedRun &run : result.runs)
-              if (run.result.status == "failed")
-                std::cerr << "spall compare: the " << run.discretization
-                          << " run failed: " << run.result.message << "\n";
-            std::cerr << "spall compare: not every run completed; the table "
-                         "in "
-                      << result.output_directory
-                      << "/compare.md says which and why\n";
-            return 2;
-          }
-        return 0;
-      }
-    catch (const Spall::InputError &e)
-      {
-        // compare_scene() locates its messages itself.
-        std::cerr << "spall: error: " << e.what() << "\n";
-        return 1;
-      }
-    catch (const std::exception &e)
-      {
-        std::cerr << "spall: internal error: " << e.what() << "\n";
-        return 3;
-      }
+    const auto thread_limit = limit_threads(arguments.threads);
+    // compare_scene() locates its messages itself.
+    const std::unique_ptr<Spall::ParameterFile> no_file;
+    return exit_status(no_file, [&]() {
+      const Spall::CompareResult result = Spall::compare_scene(
+        arguments.file, arguments.overrides, std::cout, std::cerr);
+      if (result.any_failed())
+        {
+          for (const Spall::ComparedRun &run : result.runs)
+            if (run.result.status == "failed")
+              std::cerr << "spall compare: the " << run.discretization
+                        << " run failed: " << run.result.message << "\n";
+          std::cerr << "spall compare: not every run completed; the table "
+                       "in "
+                    << result.output_directory
+                    << "/compare.md says which and why\n";
+          return 2;
+        }
+      return 0;
+    });
   }
 } // namespace
 
@@ -366,115 +423,80 @@ valid, the others ran), 3 internal error.
 int
 main(int argc, char **argv)
 {
-  std::string              scene_file;
-  std::vector<std::string> overrides;
-  bool                     validate = false;
-  int                      threads  = 0;
   if (argc > 1 && std::string(argv[1]) == "material-point")
     return material_point(std::vector<std::string>(argv + 2, argv + argc));
   if (argc > 1 && std::string(argv[1]) == "compare")
     return compare(std::vector<std::string>(argv + 2, argv + argc), argc, argv);
+  bool             validate = false;
+  CommandArguments arguments;
   try
     {
-      for (int i = 1; i < argc; ++i)
-        {
-          const std::string arg  = argv[i];
-          auto              next = [&]() -> std::string {
-            if (i + 1 >= argc)
-              throw Spall::InputError("", "option " + arg + " needs a value");
-            return argv[++i];
-          };
-          if (arg == "--help" || arg == "-h")
-            {
-              std::cout << usage;
-              return 0;
-            }
-          else if (arg == "--print-parameters")
-            {
-              dealii::ParameterHandler prm;
-              Spall::Scene::declare_parameters(prm);
-              print_parameters(prm,
-                               "a Spall scene",
-                               Spall::Scene::file_kind().listing_command,
-                               std::cout);
-              return 0;
-            }
-          else if (arg == "--print-default-scene")
-            {
-              std::cout << Spall::Scene::default_scene_text();
-              return 0;
-            }
-          else if (arg == "--validate")
-            validate = true;
-          else if (arg == "--set")
-            overrides.push_back(next());
-          else if (arg.rfind("--set=", 0) == 0)
-            overrides.push_back(arg.substr(6));
-          else if (arg == "--threads")
-            threads = parse_threads(next());
-          else if (!arg.empty() && arg[0] == '-')
-            throw Spall::InputError("",
-                                    "unknown option '" + arg +
-                                      "' (see spall --help)");
-          else if (scene_file.empty())
-            scene_file = arg;
-          else
-            throw Spall::InputError("",
-                                    "more than one scene file given ('" +
-                                      scene_file + "' and '" + arg + "')");
-        }
+      const auto scene_option = [&](const std::string &arg,
+                                    CommandArguments  &result) {
+        if (arg == "--print-parameters")
+          {
+            dealii::ParameterHandler prm;
+            Spall::Scene::declare_parameters(prm);
+            print_parameters(prm,
+                             "a Spall scene",
+                             Spall::Scene::file_kind().listing_command,
+                             std::cout);
+            result.done = true;
+          }
+        else if (arg == "--print-default-scene")
+          {
+            std::cout << Spall::Scene::default_scene_text();
+            result.done = true;
+          }
+        else if (arg == "--validate")
+          validate = true;
+        else
+          return false;
+        return true;
+      };
+      // Without a file, the embedded default scene runs.
+      arguments =
+        parse_arguments(std::vector<std::string>(argv + 1, argv + argc),
+                        {"", "scene file", true, ""},
+                        scene_option);
+      if (arguments.done)
+        return 0;
     }
   catch (const Spall::InputError &e)
     {
       std::cerr << "spall: error: " << e.what() << "\n";
       return 1;
     }
+  const std::string &scene_file = arguments.file;
 
   // deal.II's libraries (Trilinos, PETSc) expect MPI to be initialised;
   // it takes a good part of a second, so only runs pay for it. Threads
   // stay under TBB's control (and --threads).
   dealii::Utilities::MPI::MPI_InitFinalize mpi(
     argc, argv, dealii::numbers::invalid_unsigned_int);
-  std::unique_ptr<tbb::global_control> thread_limit;
-  if (threads > 0)
-    thread_limit = std::make_unique<tbb::global_control>(
-      tbb::global_control::max_allowed_parallelism, threads);
+  const auto thread_limit = limit_threads(arguments.threads);
 
   std::unique_ptr<Spall::Scene> scene;
-  try
-    {
-      scene = std::make_unique<Spall::Scene>(scene_file, overrides);
-      const Spall::RunResult result =
-        Spall::run_scene(*scene, validate, std::cout);
-      if (validate)
-        {
-          std::cout << scene->name() << ": valid\n";
-          return 0;
-        }
-      if (result.status == "failed")
-        {
-          std::cerr << "spall: the run failed: " << result.message << "\n"
-                    << "spall: output written so far is in "
-                    << result.output_directory << "\n";
-          return 2;
-        }
-      if (scene_file.empty())
-        std::cout << "The default scene ran; its output went to "
-                  << result.output_directory << "/ (open solution.pvd in "
-                  << "ParaView; energies are in statistics.csv).\n";
-      return 0;
-    }
-  catch (const Spall::InputError &e)
-    {
-      std::cerr << "spall: "
-                << (scene ? scene->describe(e)
-                          : std::string("error: ") + e.what())
-                << "\n";
-      return 1;
-    }
-  catch (const std::exception &e)
-    {
-      std::cerr << "spall: internal error: " << e.what() << "\n";
-      return 3;
-    }
+  return exit_status(scene, [&]() {
+    scene = std::make_unique<Spall::Scene>(scene_file, arguments.overrides);
+    const Spall::RunResult result =
+      Spall::run_scene(*scene, validate, std::cout);
+    if (validate)
+      {
+        std::cout << scene->name() << ": valid\n";
+        return 0;
+      }
+    if (result.status == "failed")
+      {
+        std::cerr << "spall: the run failed: " << result.message << "\n"
+                  << "spall: output written so far is in "
+                  << result.output_directory << "\n";
+        return 2;
+      }
+    if (scene_file.empty())
+      std::cout << "The default scene ran; its output went to "
+                << result.output_directory << "/ (open solution.pvd in "
+                << "ParaView; energies are in statistics.csv).\n";
+    return 0;
+  });
 }
