@@ -616,14 +616,12 @@ namespace Spall
 
       for (std::size_t q = 0; q < batch.n; ++q)
         {
-          const Tensor2 &F = batch.F[q];
-          const double   J = determinant(F);
-          if (!(J > 0.))
-            throw_inverted(model_name, J, q);
-          const Tensor2 R  = polar_rotation(F);
-          const Tensor2 U  = stretch(R, F);
-          const double  mu = 1. / J - 1.;
-          double *const s  = batch.state + q * n_state;
+          const Tensor2 &F  = batch.F[q];
+          const double   J  = check_not_inverted(F, model_name, q);
+          const Tensor2  R  = polar_rotation(F);
+          const Tensor2  U  = stretch(R, F);
+          const double   mu = 1. / J - 1.;
+          double *const  s  = batch.state + q * n_state;
 
           double mu_max_old = 0., mu_max = 0.;
           if (pressure_on)
@@ -717,9 +715,7 @@ namespace Spall
     HolmquistJohnsonCook::wave_speed(const Tensor2 &F,
                                      const double  *state) const
     {
-      const double J = determinant(F);
-      if (!(J > 0.))
-        throw_inverted(model_name, J, no_index);
+      const double J      = check_not_inverted(F, model_name, no_index);
       const double mu     = 1. / J - 1.;
       const double mu_max = pressure_on ? std::max(state[i_mu_max], mu) : 0.;
       double       p      = pressure(mu, mu_max);

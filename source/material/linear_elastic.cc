@@ -137,9 +137,7 @@ namespace Spall
                         const std::size_t point,
                         Tensor2          &R)
       {
-        const double J = determinant(F);
-        if (!(J > 0.))
-          throw_inverted(who, J, point);
+        check_not_inverted(F, who, point);
         if (!polar_rotation_of(F, R))
           {
             std::ostringstream message;
@@ -214,9 +212,7 @@ namespace Spall
           {
             const Tensor2 &F = batch.F[q];
             Tensor2       &P = batch.P[q];
-            const double   J = determinant(F);
-            if (!(J > 0.))
-              throw_inverted(model_name, J, q);
+            check_not_inverted(F, model_name, q);
 
             const double e0 = F[0][0] - 1.;
             const double e1 = F[1][1] - 1.;

@@ -682,9 +682,7 @@ namespace Spall
         {
           const Tensor2 &F = batch.F[q];
           Tensor2       &P = batch.P[q];
-          const double   J = determinant(F);
-          if (!(J > 0.))
-            throw_inverted(model_name, J, q);
+          check_not_inverted(F, model_name, q);
           const Tensor2 R = polar_rotation(F);
           // tr(U - I) = R : F - 3.
           const double theta = contract(R, F) - 3.;
@@ -770,9 +768,7 @@ namespace Spall
     ViscousDamage::wave_speed(const Tensor2 &F, const double *) const
     {
       const double modulus = lambda + 2. * mu;
-      const double J       = determinant(F);
-      if (!(J > 0.))
-        throw_inverted(model_name, J, no_index);
+      const double J       = check_not_inverted(F, model_name, no_index);
       // LinearElastic::wave_speed: the p-wave modulus bounds the tangent
       // while g = lambda tr(U - I) - 2 mu <= 0 (always for lambda < 0, as
       // lambda > -2 mu/3 and tr(U - I) > -3). Bound g from above without a

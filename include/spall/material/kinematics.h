@@ -80,6 +80,21 @@ namespace Spall
     [[noreturn]] void
     throw_inverted(const char *who, double J, std::size_t point);
 
+    /**
+     * J = det @p F, after checking that the point is not inverted (J > 0;
+     * throw_inverted(@p who, J, @p point) otherwise).
+     */
+    inline double
+    check_not_inverted(const Tensor2    &F,
+                       const char       *who,
+                       const std::size_t point)
+    {
+      const double J = determinant(F);
+      if (!(J > 0.))
+        throw_inverted(who, J, point);
+      return J;
+    }
+
     /** @} */
   } // namespace Material
 } // namespace Spall
