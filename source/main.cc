@@ -323,8 +323,7 @@ valid, the others ran), 3 internal error.
   int
   material_point(const std::vector<std::string> &args)
   {
-    const Spall::ParameterFileKind &kind =
-      Spall::Study::point_test_file_kind();
+    const Spall::ParameterFileKind &kind = Spall::Study::point_test_file_kind();
     std::unique_ptr<Spall::ParameterFile> parameters;
     return exit_status(parameters, [&]() {
       const auto print_parameters_option = [&](const std::string &arg,
