@@ -1,6 +1,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <spall/base/input_error.h>
+#include <spall/material/kinematics.h>
 #include <spall/material/linear_elastic.h>
 
 #include <algorithm>
@@ -14,59 +15,6 @@ namespace Spall
   {
     namespace
     {
-      /**
-       * Cofactor matrix C = det(A) A^{-T} of @p A; returns det(A).
-       */
-      inline double
-      cofactor(const Tensor2 &A, Tensor2 &C)
-      {
-        C[0][0] = A[1][1] * A[2][2] - A[1][2] * A[2][1];
-        C[0][1] = A[1][2] * A[2][0] - A[1][0] * A[2][2];
-        C[0][2] = A[1][0] * A[2][1] - A[1][1] * A[2][0];
-        C[1][0] = A[0][2] * A[2][1] - A[0][1] * A[2][2];
-        C[1][1] = A[0][0] * A[2][2] - A[0][2] * A[2][0];
-        C[1][2] = A[0][1] * A[2][0] - A[0][0] * A[2][1];
-        C[2][0] = A[0][1] * A[1][2] - A[0][2] * A[1][1];
-        C[2][1] = A[0][2] * A[1][0] - A[0][0] * A[1][2];
-        C[2][2] = A[0][0] * A[1][1] - A[0][1] * A[1][0];
-        return A[0][0] * C[0][0] + A[0][1] * C[0][1] + A[0][2] * C[0][2];
-      }
-
-      inline double
-      determinant(const Tensor2 &A)
-      {
-        return A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) +
-               A[0][1] * (A[1][2] * A[2][0] - A[1][0] * A[2][2]) +
-               A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
-      }
-
-      /** A : B. */
-      inline double
-      contract(const Tensor2 &A, const Tensor2 &B)
-      {
-        double sum = 0.;
-        for (unsigned int i = 0; i < 3; ++i)
-          for (unsigned int j = 0; j < 3; ++j)
-            sum += A[i][j] * B[i][j];
-        return sum;
-      }
-
-      /** Point index meaning "not in a batch". */
-      constexpr std::size_t no_index = static_cast<std::size_t>(-1);
-
-      [[noreturn]] void
-      throw_inverted(const char *who, const double J, const std::size_t point)
-      {
-        std::ostringstream message;
-        message << who << ": inverted material point (det F = " << J
-                << " <= 0)";
-        if (point != no_index)
-          message << " at index " << point << " of the batch";
-        message << "; the mesh or particle arrangement has tangled, usually "
-                   "because the time step is too large.";
-        throw std::runtime_error(message.str());
-      }
-
       /**
        * One step of Higham's scaled Newton iteration on @p X, for X far
        * from orthogonal.
@@ -189,9 +137,7 @@ namespace Spall
                         const std::size_t point,
                         Tensor2          &R)
       {
-        const double J = determinant(F);
-        if (!(J > 0.))
-          throw_inverted(who, J, point);
+        check_not_inverted(F, who, point);
         if (!polar_rotation_of(F, R))
           {
             std::ostringstream message;
@@ -218,68 +164,9 @@ namespace Spall
 
 
     void
-    ElasticConstants::declare_parameters(dealii::ParameterHandler &prm)
-    {
-      prm.declare_entry("Density",
-                        "2400",
-                        dealii::Patterns::Double(0.),
-                        "Mass density in the reference configuration; must "
-                        "be > 0. Units: kg/m^3.");
-      prm.declare_entry("Young's modulus",
-                        "30e9",
-                        dealii::Patterns::Double(0.),
-                        "Young's modulus (of the small-strain response); "
-                        "must be > 0. Units: Pa.");
-      prm.declare_entry("Poisson's ratio",
-                        "0.2",
-                        dealii::Patterns::Double(0., 0.5),
-                        "Poisson's ratio (of the small-strain response), in "
-                        "[0, 0.5): 0.5, the incompressible limit, would make "
-                        "the bulk modulus and the wave speed infinite and the "
-                        "stable time step zero. Dimensionless.");
-    }
-
-
-
-    void
-    ElasticConstants::parse_parameters(dealii::ParameterHandler &prm)
-    {
-      density        = prm.get_double("Density");
-      youngs_modulus = prm.get_double("Young's modulus");
-      poissons_ratio = prm.get_double("Poisson's ratio");
-
-      const auto refuse = [](const std::string &entry,
-                             const double       value,
-                             const std::string &requirement) {
-        std::ostringstream message;
-        message << entry << " = " << value << " is not allowed: " << requirement
-                << ".";
-        throw InputError(entry, message.str());
-      };
-      if (!(density > 0.))
-        refuse("Density", density, "the density must be > 0 (kg/m^3)");
-      if (!(youngs_modulus > 0.))
-        refuse("Young's modulus",
-               youngs_modulus,
-               "Young's modulus must be > 0 (Pa)");
-      if (!(poissons_ratio >= 0. && poissons_ratio < 0.5))
-        refuse("Poisson's ratio",
-               poissons_ratio,
-               "Poisson's ratio must lie in [0, 0.5); 0.5 is the "
-               "incompressible limit, where lambda and the wave speed are "
-               "infinite");
-
-      mu     = youngs_modulus / (2. * (1. + poissons_ratio));
-      lambda = youngs_modulus * poissons_ratio /
-               ((1. + poissons_ratio) * (1. - 2. * poissons_ratio));
-    }
-
-
-
-    void
     LinearElastic::declare_parameters(dealii::ParameterHandler &prm)
     {
-      ElasticConstants::declare_parameters(prm);
+      ElasticModel::declare_parameters(prm);
       prm.declare_entry(
         "Kinematics",
         "corotational",
@@ -297,32 +184,19 @@ namespace Spall
 
     LinearElastic::LinearElastic(const ElasticConstants &elastic,
                                  const Kinematics        kinematics)
-      : constants(elastic)
+      : ElasticModel(elastic)
       , kinematics_(kinematics)
-    {
-      const double E   = constants.youngs_modulus;
-      const double nu  = constants.poissons_ratio;
-      constants.mu     = E / (2. * (1. + nu));
-      constants.lambda = E * nu / ((1. + nu) * (1. - 2. * nu));
-    }
+    {}
 
 
 
     void
     LinearElastic::parse_parameters(dealii::ParameterHandler &prm)
     {
-      constants.parse_parameters(prm);
+      ElasticModel::parse_parameters(prm);
       kinematics_ = prm.get("Kinematics") == "small strain"
                       ? Kinematics::small_strain
                       : Kinematics::corotational;
-    }
-
-
-
-    double
-    LinearElastic::reference_density() const
-    {
-      return constants.density;
     }
 
 
@@ -338,9 +212,7 @@ namespace Spall
           {
             const Tensor2 &F = batch.F[q];
             Tensor2       &P = batch.P[q];
-            const double   J = determinant(F);
-            if (!(J > 0.))
-              throw_inverted(model_name, J, q);
+            check_not_inverted(F, model_name, q);
 
             const double e0 = F[0][0] - 1.;
             const double e1 = F[1][1] - 1.;
