@@ -75,7 +75,7 @@ namespace Spall
       const dealii::Point<dim>     tip    = this->tip(u);
       const dealii::Point<dim>     centre = body.centre(tip);
       const double                 reach  = body.bounding_radius() + margin;
-      const dealii::Tensor<1, dim> v_projectile = v[projectile_node];
+      const dealii::Tensor<1, dim> v_projectile   = v[projectile_node];
       double                       friction_power = 0;
       auto add = [&](const index_type i, const dealii::Tensor<1, dim> &f) {
         if (!is_touched[i])

@@ -137,9 +137,9 @@ namespace Spall
           }
         if (x.size() != dim)
           throw InputError(entry,
-                           "expected " + std::to_string(dim) +
-                             " values (x, y" + (dim == 3 ? ", z" : "") +
-                             "), got " + std::to_string(x.size()));
+                           "expected " + std::to_string(dim) + " values (x, y" +
+                             (dim == 3 ? ", z" : "") + "), got " +
+                             std::to_string(x.size()));
         return x;
       }
     } // namespace
@@ -153,13 +153,13 @@ namespace Spall
                                            const bool friction_on)
     {
       prm.enter_subsection("Projectile");
-      nose_shape          = parse_nose_shape(prm.get("Nose shape"));
-      diameter            = prm.get_double("Diameter");
-      length              = prm.get_double("Length");
-      caliber_radius_head = prm.get_double("Caliber radius head");
-      mass                = prm.get_double("Mass");
-      density             = prm.get_double("Density");
-      striking_velocity   = prm.get_double("Striking velocity");
+      nose_shape                 = parse_nose_shape(prm.get("Nose shape"));
+      diameter                   = prm.get_double("Diameter");
+      length                     = prm.get_double("Length");
+      caliber_radius_head        = prm.get_double("Caliber radius head");
+      mass                       = prm.get_double("Mass");
+      density                    = prm.get_double("Density");
+      striking_velocity          = prm.get_double("Striking velocity");
       const std::string position = prm.get("Nose position");
       const std::string flight   = prm.get("Flight direction");
       obliquity                  = prm.get_double("Obliquity");
@@ -178,10 +178,10 @@ namespace Spall
       if (!(penalty_factor > 0))
         throw InputError("Projectile/Penalty factor",
                          "must be positive (allowed: (0, 0.5])");
-      nose_position = position.empty() ? std::vector<double>(dim, 0.0)
-                                       : parse_vector(position,
-                                                      dim,
-                                                      "Projectile/Nose position");
+      nose_position =
+        position.empty()
+          ? std::vector<double>(dim, 0.0)
+          : parse_vector(position, dim, "Projectile/Nose position");
       if (flight.empty())
         {
           direction          = std::vector<double>(dim, 0.0);
@@ -273,8 +273,8 @@ namespace Spall
                                      const dealii::Point<dim> &tip,
                                      dealii::Tensor<1, dim>   &normal) const
     {
-      const dealii::Tensor<1, dim> r    = x - tip;
-      const double                 zeta = -(r * e);
+      const dealii::Tensor<1, dim> r      = x - tip;
+      const double                 zeta   = -(r * e);
       dealii::Tensor<1, dim>       radial = r + zeta * e;
       const double                 rho    = radial.norm();
       const SurfacePoint           s      = body.closest(zeta, rho);

@@ -176,7 +176,7 @@ namespace Spall
     ProjectileShape::closest(const double z, const double r) const
     {
       Candidate best{0, 0, -1, 0};
-      double    best_d2 = std::numeric_limits<double>::max();
+      double    best_d2  = std::numeric_limits<double>::max();
       auto      consider = [&](const Candidate &c) {
         const double d2 = distance2(z, r, c);
         if (d2 < best_d2)
@@ -198,8 +198,7 @@ namespace Spall
       // Shank and base (a sphere's tail is an arc).
       const double tail = (shape == NoseShape::sphere ? a : 0.0);
       if (total_length - tail > nose)
-        consider(
-          on_segment(z, r, nose, a, total_length - tail, a, 0, 1));
+        consider(on_segment(z, r, nose, a, total_length - tail, a, 0, 1));
       if (shape == NoseShape::sphere)
         consider(on_arc(z, r, total_length - a, 0, a, 0, 0.5 * M_PI));
       else

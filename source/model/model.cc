@@ -404,7 +404,7 @@ namespace Spall
     if (contact && parameters.projectile.prescribed_path)
       {
         // v_projectile = v_0 throughout, one constraint per component.
-        const auto v0 = contact->projectile().initial_velocity();
+        const auto             v0 = contact->projectile().initial_velocity();
         dealii::Vector<double> values(dim);
         for (unsigned int d = 0; d < dim; ++d)
           values[d] = v0[d];
@@ -465,11 +465,8 @@ namespace Spall
       fe_domain->compute_forces(displacement.data(), dt, force.data(), probe);
     double stabilization = 0;
     if (particle_domain)
-      stabilization =
-        particle_domain->compute_forces(displacement.data() + n_fe_nodes,
-                                        dt,
-                                        force.data() + n_fe_nodes,
-                                        probe);
+      stabilization = particle_domain->compute_forces(
+        displacement.data() + n_fe_nodes, dt, force.data() + n_fe_nodes, probe);
     if (contact)
       {
         force[contact->node()] = dealii::Tensor<1, dim>();

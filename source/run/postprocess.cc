@@ -71,8 +71,8 @@ namespace Spall
         // direction of flight, from the target's extent along it.
         const auto  &projectile = contact->projectile();
         const double speed      = projectile.initial_velocity().norm();
-        impact.direction = speed > 0 ? projectile.initial_velocity() / speed
-                                     : projectile.axis();
+        impact.direction =
+          speed > 0 ? projectile.initial_velocity() / speed : projectile.axis();
         const auto &target = contact->target();
         impact.front       = std::numeric_limits<double>::max();
         impact.back        = -std::numeric_limits<double>::max();
@@ -118,10 +118,10 @@ namespace Spall
     const auto *contact = model->projectile_contact();
     if (!contact)
       return;
-    const auto        &projectile = contact->projectile();
-    const double       tip = contact->tip(model->displacement) * impact.direction;
-    const double       base =
-      tip - projectile.shape().length() * (projectile.axis() * impact.direction);
+    const auto  &projectile = contact->projectile();
+    const double tip  = contact->tip(model->displacement) * impact.direction;
+    const double base = tip - projectile.shape().length() *
+                                (projectile.axis() * impact.direction);
     impact.max_penetration =
       std::max(impact.max_penetration, tip - impact.front);
     impact.perforated = base > impact.back && contact->n_active() == 0;
@@ -172,21 +172,21 @@ namespace Spall
         vmax = std::max(vmax, v[i].norm());
         umax = std::max(umax, u[i].norm());
       }
-    vmax                    = dealii::Utilities::MPI::max(vmax, communicator);
-    umax                    = dealii::Utilities::MPI::max(umax, communicator);
-    const auto  *contact        = model->projectile_contact();
+    vmax                 = dealii::Utilities::MPI::max(vmax, communicator);
+    umax                 = dealii::Utilities::MPI::max(umax, communicator);
+    const auto  *contact = model->projectile_contact();
     const double contact_energy = contact ? contact->absorbed_energy() : 0.0;
-    std::vector<double> row = {clock.t,
-                               double(clock.step),
-                               clock.dt,
-                               e.kinetic,
-                               e.internal() - contact_energy,
-                               e.stabilization,
-                               e.external_work,
-                               e.damping_work,
-                               e.error,
-                               vmax,
-                               umax};
+    std::vector<double> row     = {clock.t,
+                                   double(clock.step),
+                                   clock.dt,
+                                   e.kinetic,
+                                   e.internal() - contact_energy,
+                                   e.stabilization,
+                                   e.external_work,
+                                   e.damping_work,
+                                   e.error,
+                                   vmax,
+                                   umax};
     for (unsigned int d = 0; d < dim; ++d)
       row.push_back(deterministic_sum(
         n, [&](const unsigned int i) { return m[i] * v[i][d]; }, communicator));
@@ -329,8 +329,8 @@ namespace Spall
 
 #define INSTANTIATE(dim)                                            \
   template void Simulation<dim>::start_output();                    \
-  template void Simulation<dim>::postprocess(const bool);          \
-  template void Simulation<dim>::record_impact();           \
+  template void Simulation<dim>::postprocess(const bool);           \
+  template void Simulation<dim>::record_impact();                   \
   template void Simulation<dim>::write_statistics();                \
   template void Simulation<dim>::write_output(const double);        \
   template void Simulation<dim>::write_summary(const std::string &, \

@@ -58,11 +58,8 @@ namespace Spall
       scene.name() == "<default scene>"
         ? std::string()
         : std::filesystem::path(scene.name()).parent_path().string();
-    model_parameters.parse_parameters(prm,
-                                      dim,
-                                      scene.discretization(),
-                                      scene_directory,
-                                      effects);
+    model_parameters.parse_parameters(
+      prm, dim, scene.discretization(), scene_directory, effects);
     prm.enter_subsection("Material");
     material_name = prm.get("Model name");
     prm.leave_subsection();
@@ -148,7 +145,7 @@ namespace Spall
         std::make_unique<Output::Progress>(time_parameters.end_time, out);
     if (progress && model->projectile_contact())
       progress->set_note([this]() {
-        const auto *contact = model->projectile_contact();
+        const auto        *contact = model->projectile_contact();
         std::ostringstream s;
         s << std::setprecision(4) << "projectile "
           << model->velocity[contact->node()] * impact.direction << " m/s";

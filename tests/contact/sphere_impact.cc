@@ -74,8 +74,8 @@ namespace
     EXPECT_EQ(n_contacts.back(), 0) << "still in contact at the end";
     const double v_end   = s.at("projectile_velocity").back();
     const double P_block = p.back() - m * v_end;
-    r.recovered =
-      (0.5 * m * v_end * v_end + 0.5 * P_block * P_block / M) / (0.5 * m * v0 * v0);
+    r.recovered = (0.5 * m * v_end * v_end + 0.5 * P_block * P_block / M) /
+                  (0.5 * m * v0 * v0);
     r.rebound_velocity = v_end;
     r.energy_error     = *std::max_element(s.at("energy_balance_error").begin(),
                                        s.at("energy_balance_error").end());
@@ -96,8 +96,8 @@ namespace
   Hertz
   hertz()
   {
-    const double m = rho_sphere * 4.0 / 3.0 * M_PI * std::pow(radius, 3);
-    const double M = rho_block * M_PI * side * side * side;
+    const double m      = rho_sphere * 4.0 / 3.0 * M_PI * std::pow(radius, 3);
+    const double M      = rho_block * M_PI * side * side * side;
     const double m_star = m * M / (m + M);
     const double E_star = E / (1 - nu * nu);
     const double k      = 4.0 / 3.0 * E_star * std::sqrt(radius);
@@ -116,8 +116,8 @@ TEST(SphereImpact, EFGMomentumReboundHertz)
   const Impact r = run("efg");
   const Hertz  h = hertz();
   std::cout << "Hertz: peak force " << h.peak_force << " N, contact time "
-            << h.contact_time << " s; rigid-body rebound "
-            << h.rebound_velocity << " m/s\n";
+            << h.contact_time << " s; rigid-body rebound " << h.rebound_velocity
+            << " m/s\n";
   // Round-off of the sums over 3,600 particles and a few thousand steps.
   EXPECT_LT(r.max_momentum_error, 1e-10);
   EXPECT_GT(r.recovered, 0.97);

@@ -167,11 +167,11 @@ namespace Spall
       std::vector<index_type> touched;
       std::vector<bool>       is_touched;
       /** Target points in contact at the last call. */
-      unsigned int n_in_contact = 0;
-      dealii::Tensor<1, dim>                                     resultant;
-      double       absorbed = 0, friction_work = 0;
-      unsigned int candidates = 0;
-      bool         started    = false;
+      unsigned int           n_in_contact = 0;
+      dealii::Tensor<1, dim> resultant;
+      double                 absorbed = 0, friction_work = 0;
+      unsigned int           candidates = 0;
+      bool                   started    = false;
     };
   } // namespace Contact
 } // namespace Spall

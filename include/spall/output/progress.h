@@ -102,8 +102,8 @@ namespace Spall
       const double                 end_time;
       std::function<std::string()> note;
       std::ostream                &out;
-      const bool              tty;
-      const Clock::time_point start_wall_time;
+      const bool                   tty;
+      const Clock::time_point      start_wall_time;
 
       /** Whether update() has been called. */
       bool started = false;
