@@ -92,12 +92,13 @@ namespace Spall
           "their work on the projectile is external work).");
         prm.declare_entry(
           "Penalty factor",
-          "0.25",
+          "0.5",
           dealii::Patterns::Double(0, 0.5),
           "Contact stiffness of a target point of mass m at the step dt: "
           "k = factor * m / dt^2. The step's stability allows the sum "
           "(omega_max dt)^2 + factor < 4; the automatic step has "
-          "(omega_max dt)^2 <= 3.24. Larger is stiffer (less "
+          "(omega_max dt)^2 <= 3.24; a particle's contact points share its "
+          "mass, so their springs add up to one. Larger is stiffer (less "
           "interpenetration). Dimensionless.");
         prm.declare_entry(
           "Friction coefficient",
@@ -168,6 +169,7 @@ namespace Spall
       penalty_factor             = prm.get_double("Penalty factor");
       friction = friction_on ? prm.get_double("Friction coefficient") : 0.0;
       prm.leave_subsection();
+      this->axisymmetric = axisymmetric;
 
       if (!(diameter > 0))
         throw InputError("Projectile/Diameter", "must be positive");
@@ -242,9 +244,11 @@ namespace Spall
       const double psi   = (p.obliquity + p.yaw) * M_PI / 180;
       v_0 = p.striking_velocity * (std::cos(theta) * d + std::sin(theta) * q);
       e   = std::cos(psi) * d + std::sin(psi) * q;
+      // Plane strain: a rod of this outline, per metre of thickness.
       total_mass = p.mass > 0 ? p.mass
-                   : dim == 2 ? p.density * body.profile_area()
-                              : p.density * body.volume();
+                   : (dim == 2 && !p.axisymmetric)
+                     ? p.density * body.profile_area()
+                     : p.density * body.volume();
     }
 
 

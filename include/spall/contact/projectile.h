@@ -32,11 +32,11 @@ namespace Spall
       double              obliquity       = 0;
       double              yaw             = 0;
       bool                prescribed_path = false;
-      double              penalty_factor  = 0.1;
+      double              penalty_factor  = 0.5;
       double              friction        = 0;
-      /** Time the contact force must stay zero after the projectile has
-       * left the target before the residual velocity is taken. Units: s. */
-      double exit_delay = 0;
+      /** Whether the model is axisymmetric (the projectile's mass is then
+       * its whole volume's; in plane strain, per metre of thickness). */
+      bool axisymmetric = false;
 
       static void declare_parameters(dealii::ParameterHandler &prm);
       /**
