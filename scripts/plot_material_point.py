@@ -38,7 +38,7 @@ def read_csv(filename):
 
 def ceb_fip_dif(rate, fc, tension):
     """CEB-FIP MC90 dynamic increase factor as quoted in
-    /work/shared/data/README.md (the same formulas as
+    data/README.md (the same formulas as
     Spall::Material::ceb_fip_dif, checked against its values below)."""
     fc0 = 10e6
     if tension:

@@ -266,7 +266,7 @@ namespace Spall
     HJCConstants
     HJCConstants::hanchak_48MPa()
     {
-      // Exactly the values of /work/shared/data/hjc_48MPa.csv (Holmquist,
+      // Exactly the values of data/hjc_48MPa.csv (Holmquist,
       // Johnson & Cook 1993, the 48 MPa concrete of Hanchak et al. 1992),
       // in the order of that file; tests/material/holmquist_johnson_cook.cc
       // compares them with the file.

@@ -27,14 +27,11 @@ namespace
   std::string
   data(const std::string &name)
   {
+    // The source tree CMake configured (the library's public compile
+    // definition); ctest sets the same in the environment.
     const char *env = std::getenv("SPALL_SOURCE_DIR");
-#ifdef SPALL_SOURCE_DIR
-    const std::string fallback = SPALL_SOURCE_DIR;
-#else
-    const std::string fallback = "/work/main";
-#endif
-    return (env != nullptr ? std::string(env) : fallback) + "/tests/efg/data/" +
-           name;
+    return (env != nullptr ? std::string(env) : std::string(SPALL_SOURCE_DIR)) +
+           "/tests/efg/data/" + name;
   }
 
   MeshParticleOptions

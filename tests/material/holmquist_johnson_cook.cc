@@ -478,24 +478,15 @@ namespace
 
 
 
-// The 48 MPa preset is the reference file, value for value. The file is read
-// at test time; without it (a checkout outside /work) the test is skipped.
+// The 48 MPa preset is the reference file, value for value. The file is part
+// of the repository (data/hjc_48MPa.csv, provenance in data/README.md) and is
+// read from the source tree CMake configured; without it the test fails.
 TEST(HolmquistJohnsonCook, Preset48MPaIsTheReferenceFile)
 {
-  std::vector<std::string> candidates;
-  if (const char *source = std::getenv("SPALL_SOURCE_DIR"))
-    candidates.push_back(std::string(source) + "/../shared/data/hjc_48MPa.csv");
-  candidates.push_back("/work/shared/data/hjc_48MPa.csv");
-  std::ifstream in;
-  for (const std::string &name : candidates)
-    {
-      in.open(name);
-      if (in)
-        break;
-      in.clear();
-    }
-  if (!in.is_open())
-    GTEST_SKIP() << "hjc_48MPa.csv not found";
+  const std::string filename =
+    std::string(SPALL_SOURCE_DIR) + "/data/hjc_48MPa.csv";
+  std::ifstream in(filename);
+  ASSERT_TRUE(in) << "cannot open the reference data " << filename;
 
   std::map<std::string, double> csv;
   std::string                   line;

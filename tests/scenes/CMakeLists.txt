@@ -224,7 +224,7 @@ then
 fi]=] ${BIN})
 
 # A rate sweep: the rates sorted, the DIF relative to the slowest (1 for an
-# elastic point), the CEB-FIP DIFs of /work/shared/data/README.md for
+# elastic point), the CEB-FIP DIFs of data/README.md for
 # fc = 48 MPa: 1 at the static rates (3e-6 /s tension, 30e-6 /s
 # compression), the low branch at 30e-6 /s in tension, the branch above
 # 30 /s at 300 /s (values from the formulas evaluated independently; 8

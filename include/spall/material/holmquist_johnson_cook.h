@@ -61,7 +61,7 @@ namespace Spall
 
       /**
        * Preset "hanchak 48 MPa": exactly the constants of
-       * /work/shared/data/hjc_48MPa.csv (Holmquist, Johnson & Cook 1993).
+       * data/hjc_48MPa.csv (Holmquist, Johnson & Cook 1993).
        */
       static HJCConstants hanchak_48MPa();
 

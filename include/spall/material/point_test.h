@@ -25,7 +25,7 @@ namespace Spall
     /**
      * Dynamic increase factor of the strength of concrete of compressive
      * strength @p fc (units: Pa) at @p strain_rate (units: 1/s), CEB-FIP
-     * Model Code 1990 as quoted in /work/shared/data/README.md: relative to
+     * Model Code 1990 as quoted in data/README.md: relative to
      * the static rate 30e-6 /s in compression, 3e-6 /s in tension
      * (@p tension), with the steeper branch above 30 /s. Dimensionless.
      */
