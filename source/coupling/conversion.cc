@@ -69,7 +69,7 @@ namespace Spall
                           "bridging-domain weights blend them. 0 means two "
                           "particle support radii: 2 x EFG/Dilation x the "
                           "mean size of the zone cells at the interface "
-                          "(DESIGN.md §5). Units: m.");
+                          "(doc/design.md §5). Units: m.");
       }
       prm.leave_subsection();
     }

@@ -188,7 +188,7 @@ namespace Spall
       /**
        * Hsieh-Ting-Chen criterion in stress form,
        * A J2/fc^2 + B sqrt(J2)/fc + C sigma_max/fc + D I1/fc = 1
-       * (DESIGN.md §7): A, B, D as given there; C is re-solved per concrete
+       * (doc/design.md §7): A, B, D as given there; C is re-solved per concrete
        * so that uniaxial tension fails at ft (the given C = 9.1412 fixes
        * ft/fc = 0.1).
        */

@@ -465,8 +465,8 @@ TEST(ViscousDamage, PresetsFollowTheirCalibration)
       EXPECT_NEAR(model->damage_threshold(),
                   p.tensile_strength / p.youngs_modulus,
                   1e-12 * model->damage_threshold());
-      // A/3 + B/sqrt(3) - D = 0.99990 for the HTC constants of DESIGN.md,
-      // so compression passes at fc to 1e-4.
+      // A/3 + B/sqrt(3) - D = 0.99990 for the HTC constants of doc/design.md
+      // §7, so compression passes at fc to 1e-4.
       EXPECT_NEAR(model->compressive_onset_strength(), fc, 2e-4 * fc);
       const double c_R =
         std::sqrt(p.youngs_modulus / (2.4 * 2440.)) * (0.862 + 0.228) / 1.2;

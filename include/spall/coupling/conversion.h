@@ -107,7 +107,7 @@ namespace Spall
     };
 
     /**
-     * The result of converting the EFG zone of a mesh (DESIGN.md §5): the
+     * The result of converting the EFG zone of a mesh (doc/design.md §5): the
      * particles (one per zone cell, at its centroid, with the cell's volume,
      * material id and faces) and the FE mesh that remains (the cells
      * outside the zone and the zone cells of the overlap band).

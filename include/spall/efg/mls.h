@@ -52,7 +52,7 @@ namespace Spall
 
     /**
      * Moving least squares (MLS) shape functions with a linear basis, as in
-     * the seed paper's eq. (2)-(4) and DESIGN.md §3:
+     * the seed paper's eq. (2)-(4) and doc/design.md §3:
      * N_J(x) = p^T(x) A^{-1}(x) w_J(x) p(X_J), A(x) = sum_J w_J p(X_J)
      * p^T(X_J), with p(y) = [1, (y - x)/s] (dim + 1 entries). The basis is
      * shifted to the evaluation point x, so that p(x) = e_0, and scaled by

@@ -67,7 +67,7 @@ namespace Spall
     };
 
     /**
-     * The EFG subdomain (DESIGN.md §3): particles with a Lagrangian kernel,
+     * The EFG subdomain (doc/design.md §3): particles with a Lagrangian kernel,
      * MLS shape functions and SCNI gradients precomputed in CSR form, lumped
      * masses, and the internal force of the total Lagrangian formulation,
      * F_I = I + sum_J u_J (x) G_IJ, f_J = -sum_I V_I P_I G_IJ, evaluated on

@@ -27,7 +27,7 @@ namespace Spall
   namespace FE
   {
     /**
-     * The finite-element far field (DESIGN.md §4): vector Q1 elements on a
+     * The finite-element far field (doc/design.md §4): vector Q1 elements on a
      * parallel::distributed::Triangulation, full 2^dim-point Gauss
      * integration, row-sum lumped mass, and the internal force of the total
      * Lagrangian formulation, f_i = -int P : grad N_i dV, evaluated

@@ -78,8 +78,8 @@ namespace Spall
 
     /**
      * The Holmquist-Johnson-Cook (HJC) concrete model as in LS-DYNA
-     * *MAT_111, model "holmquist johnson cook" (DESIGN.md §7). Parameters in
-     * subsection "Material/Holmquist johnson cook"; doc/material-hjc.md has
+     * *MAT_111, model "holmquist johnson cook" (doc/design.md §7). Parameters
+     * in subsection "Material/Holmquist johnson cook"; doc/material-hjc.md has
      * every equation and where it departs from LS-DYNA.
      *
      * - Pressure P (compression positive) from the volumetric strain

@@ -56,7 +56,7 @@ namespace Spall
 
     /**
      * The interface every material model implements, for FE quadrature
-     * points and EFG integration points alike (DESIGN.md §2).
+     * points and EFG integration points alike (doc/design.md §2).
      */
     class Interface
     {

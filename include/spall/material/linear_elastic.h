@@ -66,7 +66,7 @@ namespace Spall
     Tensor2 polar_rotation(const Tensor2 &F);
 
     /**
-     * Isotropic linear elasticity, model "linear elastic" (DESIGN.md §7).
+     * Isotropic linear elasticity, model "linear elastic" (doc/design.md §7).
      *
      * Parameters, in subsection "Material/Linear elastic": Density,
      * Young's modulus, Poisson's ratio (ElasticConstants) and Kinematics:

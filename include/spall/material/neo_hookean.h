@@ -10,7 +10,7 @@ namespace Spall
   {
     /**
      * Compressible neo-Hookean hyperelasticity, model "neo-Hookean", for
-     * verification at large strain (DESIGN.md §7):
+     * verification at large strain (doc/design.md §7):
      *
      *   W = mu/2 (I1 - 3) - mu ln J + lambda/2 (ln J)^2,
      *   P = mu (F - F^{-T}) + lambda ln J F^{-T},

@@ -101,7 +101,7 @@ namespace Spall
       /**
        * The largest damage: D <= 1 - residual_stiffness. A fully damaged
        * point keeps this fraction of its stiffness so that its stress
-       * (whose principal direction orients a crack, DESIGN.md §9) never
+       * (whose principal direction orients a crack, doc/design.md §9) never
        * vanishes identically.
        */
       static constexpr double residual_stiffness = 1e-6;

@@ -105,7 +105,7 @@ namespace Spall
 
 
   /**
-   * Everything a run needs, parsed once from a parameter file (DESIGN.md
+   * Everything a run needs, parsed once from a parameter file (doc/design.md
    * §2). The Scene declares the entries of every configurable class through
    * their static declare_parameters(), parses the file and the command-line
    * overrides, and can say where in the file an entry was set.
