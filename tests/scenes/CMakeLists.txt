@@ -310,8 +310,11 @@ set_tests_properties(cli/mpi_fe_ranks PROPERTIES LABELS cli TIMEOUT 300)
 # checks: one row per run in the order run, each completed, with the counts
 # of its discretisation (480 cells or particles; coupled has both, in
 # total more than 480 because the overlap bands are covered twice); times
-# and memory positive, the step loop part of the wall time; the coupled
-# row is the reference (relative differences exactly 0). The peak
+# and memory positive, the step loop part of the wall time; the efg and fe
+# rows' relative differences are (x - x_coupled) / |x_coupled| of the
+# figures in the table (to 1e-8: the CSV has 10 digits), so the table says
+# what it computed; the peaks of the three agree within 4 % of each other
+# (efg 3 % high, the others within 0.5 %). The peak
 # |sigma_xx| at both probes is d'Alembert's rho c V = 9.84 MPa within 5 %
 # (efg overshoots by 3 %, coupled and fe are within 0.5 %, at 20 cells per
 # pulse length), and the arrival (half the peak) is x / c + T / 4 =
@@ -343,7 +346,15 @@ spall_cli_test(compare_run
   -- bash -c [=["$0" compare compare_bar.prm || exit
 awk -F, '
   function near(x, y, tol) { return x - y <= tol && y - x <= tol }
+  function abs(x) { return x < 0 ? -x : x }
+  function rel(x, ref) { return (x - ref) / abs(ref) }
   NR == 1 { next }
+  NR == 2 {
+    p0 = $10
+    a0 = $12
+    p1 = $14
+    a1 = $16
+  }
   {
     n++
     expected = n == 1 ? "coupled" : n == 2 ? "efg" : "fe"
@@ -354,8 +365,12 @@ awk -F, '
       bad = bad " coupled counts"
     if (!($5 > 50 && $6 > 0 && $7 > 0 && $7 <= $6 && $8 > 0))
       bad = bad " " $1 " costs"
-    if ($1 == "coupled" && ($11 != 0 || $13 != 0 || $15 != 0 || $17 != 0))
-      bad = bad " coupled differences"
+    if ($1 != "coupled" && !(near($11, rel($10, p0), 1e-8) &&
+        near($13, rel($12, a0), 1e-8) && near($15, rel($14, p1), 1e-8) &&
+        near($17, rel($16, a1), 1e-8)))
+      bad = bad " " $1 " differences " $11 " " $13 " " $15 " " $17
+    if ($1 != "coupled" && !(abs($11) < 0.04 && abs($15) < 0.04))
+      bad = bad " " $1 " peaks differ from coupled by " $11 " " $15
     if (!near($10, 9.84e6, 0.05 * 9.84e6) || !near($14, 9.84e6, 0.05 * 9.84e6))
       bad = bad " " $1 " peaks " $10 " " $14
     if (!near($12, 3.10e-5, 1.5e-6) || !near($16, 8.06e-5, 1.5e-6))
