@@ -8,7 +8,8 @@
 // pure-FE run removes the dispersive tail the mesh leaves behind the pulse.
 // Asserts: below 0.5 % at 20 element sizes per pulse length, below 5 % at
 // 10; transmitted arrival (half-peak time at x = 1.4 m) within 1 % of
-// d'Alembert; coupled, efg and fe agree on arrival and peak within 2 %.
+// d'Alembert; at 40 element sizes, coupled, efg and fe agree on arrival and
+// peak within 2 % and each is within a stated bound of d'Alembert.
 #include <gtest/gtest.h>
 
 #include "../test_utilities.h"
@@ -139,5 +140,20 @@ TEST(WaveThroughInterface, ThreeDiscretizationsAgree)
     {
       EXPECT_LT(std::abs(r[d].first / r["coupled"].first - 1), 0.02) << d;
       EXPECT_LT(std::abs(r[d].second / r["coupled"].second - 1), 0.02) << d;
+    }
+  // Each against d'Alembert. Measured (Release): arrival -0.11 % coupled,
+  // +0.45 % efg, -0.15 % fe; peak +0.14 % coupled, +1.72 % efg, -0.08 % fe.
+  // The runs are deterministic, so the margins only absorb compiler and
+  // library changes: arrival 0.5 % for coupled and fe, 1 % for efg (about
+  // twice the largest measured); peak 0.5 % for coupled and fe, 2.5 % for
+  // efg (0.8 % above its 1.72 %).
+  const std::map<std::string, std::pair<double, double>> bound = {
+    {"coupled", {0.005, 0.005}},
+    {"efg", {0.01, 0.025}},
+    {"fe", {0.005, 0.005}}};
+  for (const auto &[d, b] : bound)
+    {
+      EXPECT_LT(std::abs(r[d].first / exact_arrival - 1), b.first) << d;
+      EXPECT_LT(std::abs(r[d].second / exact_peak - 1), b.second) << d;
     }
 }

@@ -2,7 +2,7 @@
 // confined concrete bar, pure EFG, 3D and 2D plane strain, against
 // d'Alembert's solution sigma_xx(x, t) = -rho c v(t - x/c). Asserts arrival
 // time within 1 % and peak stress within 3 % at the finest resolution, and
-// that the error falls under refinement; prints the observed order.
+// that the error falls under refinement at an observed order of at least 1.
 #include <gtest/gtest.h>
 
 #include "../test_utilities.h"
@@ -69,27 +69,24 @@ namespace
                   << e.back().arrival << "  peak error " << e.back().peak
                   << "\n";
       }
+    // The error falls under refinement: the combined error converges at
+    // an observed order of at least 1 between successive spacings (each
+    // halving at least halves it). Measured 1.84 and 2.85 in 3D, 1.83,
+    // 2.75 and 1.53 in 2D (doc/theory.md §12); 1 leaves the margin.
     for (unsigned int i = 1; i < e.size(); ++i)
       {
         const double a = std::abs(e[i - 1].arrival) + std::abs(e[i - 1].peak);
         const double b = std::abs(e[i].arrival) + std::abs(e[i].peak);
+        const double order =
+          std::log(a / b) / std::log(spacings[i - 1] / spacings[i]);
         std::cout << "  observed order " << spacings[i - 1] << " -> "
-                  << spacings[i] << ": "
-                  << std::log(a / b) / std::log(spacings[i - 1] / spacings[i])
-                  << "\n";
+                  << spacings[i] << ": " << order << "\n";
+        EXPECT_GE(order, 1.) << "from h = " << spacings[i - 1];
       }
     // The tolerances, at the finest resolution (40 spacings per
     // pulse length).
     EXPECT_LT(std::abs(e.back().arrival), 0.01);
     EXPECT_LT(std::abs(e.back().peak), 0.03);
-    // The error falls under refinement: each halving of the spacing at
-    // least halves the combined error of the coarsest level.
-    const auto total = [](const WaveErrors &w) {
-      return std::abs(w.arrival) + std::abs(w.peak);
-    };
-    for (unsigned int i = 1; i < e.size(); ++i)
-      EXPECT_LT(total(e[i]), total(e[i - 1]))
-        << "no convergence from h = " << spacings[i - 1];
   }
 } // namespace
 
