@@ -22,7 +22,12 @@ run), coupled_cost.md (the table of medians and the ratios) and
 coupled_cost.png (the probe histories) into --output.
 
   /usr/bin/python3 benchmarks/coupled_cost.py [--binary build/spall]
-        [--repeat 3] [--threads 1,2] [--output doc/figures]
+        [--repeat 3] [--threads 1,2] [--output doc/figures] [--smoke]
+
+--smoke (ctest benchmarks/coupled_cost) runs the three discretisations once,
+on one thread, on a small slab (SMOKE_SET below), and writes into
+./coupled_cost-smoke unless --output says otherwise: seconds, and every line
+of the script, so that it cannot rot; its numbers measure nothing.
 """
 import argparse, csv, json, os, statistics, subprocess, tempfile, time
 
@@ -32,6 +37,16 @@ SCENE = os.path.join(ROOT, 'parameter_files', 'slab-impact-zone-3d.prm')
 DISCRETIZATIONS = ['coupled', 'efg', 'fe']
 LOOP_TIMERS = ['internal forces', 'time integration', 'velocity constraints']
 SETUP_TIMERS = ['discretization', 'stable time step']
+# --smoke: a 12 x 12 x 6 cm quarter slab at 1 cm (864 cells), the EFG zone
+# r < 4 cm, a 2 cm patch, a 10 us pulse, the probe on the back face.
+SMOKE_SET = ['Geometry/Particle spacing=0.01',
+             'Geometry/Box/Upper corner=0.12, 0.12, 0.06',
+             'Coupling/Zone radius=0.04',
+             'Coupling/Zone length=0.06',
+             'Boundary conditions/Prescribed velocity/Function constants='
+             'V=1, T=1e-5, a=0.02',
+             'Time/End time=3e-5',
+             'Output/Probe points=0.005, 0.005, 0.06']
 
 
 def read_csv(filename):
@@ -56,11 +71,12 @@ def peak_and_arrival(t, v):
     return peak, float('nan')
 
 
-def run(binary, discretization, threads, out):
+def run(binary, discretization, threads, out, overrides=()):
     args = [binary, SCENE, '--threads', str(threads),
             '--set', 'Discretization=' + discretization,
             '--set', 'Output/Write particles=false',
             '--set', 'Output/Output directory=' + out]
+    args += [x for o in overrides for x in ('--set', o)]
     start = time.perf_counter()
     p = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     elapsed = time.perf_counter() - start
@@ -89,16 +105,26 @@ def main():
     ap.add_argument('--binary', default=os.path.join(ROOT, 'build', 'spall'))
     ap.add_argument('--repeat', type=int, default=3)
     ap.add_argument('--threads', default='1,2')
-    ap.add_argument('--output', default=os.path.join(ROOT, 'doc', 'figures'))
+    ap.add_argument('--output', default=None,
+                    help='where to write (default: doc/figures)')
     ap.add_argument('--name', default='coupled_cost')
+    ap.add_argument('--smoke', action='store_true',
+                    help='tiny runs that only check that the script works')
     a = ap.parse_args()
+    overrides = SMOKE_SET if a.smoke else []
+    if a.smoke:
+        a.repeat, a.threads = 1, '1'
+    if a.output is None:
+        a.output = ('coupled_cost-smoke' if a.smoke
+                    else os.path.join(ROOT, 'doc', 'figures'))
     threads = [int(x) for x in a.threads.split(',')]
     runs = []
     with tempfile.TemporaryDirectory() as scratch:
         for rep in range(a.repeat):
             for n in threads:
                 for d in DISCRETIZATIONS:
-                    r = run(a.binary, d, n, os.path.join(scratch, '%s-%d-%d' % (d, n, rep)))
+                    r = run(a.binary, d, n, os.path.join(scratch, '%s-%d-%d' % (d, n, rep)),
+                            overrides)
                     r['repetition'] = rep
                     runs.append(r)
                     print('rep %d, %d thread(s), %-7s: wall %.2f s, loop %.2f s, set-up %.2f s,'

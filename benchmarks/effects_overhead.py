@@ -18,7 +18,12 @@ the CPU time, which with --threads 1 is what the run itself spent. Exits
 with 1 if that ratio is not within 3 % of 1.
 
   python3 benchmarks/effects_overhead.py [--binary build/spall] [--repeat 5]
-          [--particles 1e5] [--steps 200] [--threads 1]
+          [--particles 1e5] [--steps 200] [--threads 1] [--smoke]
+
+--smoke (ctest benchmarks/effects_overhead) runs each model once on about
+1000 particles for 10 steps: seconds, and every line of the script, so that
+it cannot rot. Its times measure nothing, so it reports the ratio without
+failing on it (it still fails if an effect is on).
 """
 import argparse, json, os, platform, statistics, subprocess, sys, tempfile
 
@@ -82,7 +87,11 @@ def main():
     p.add_argument('--particles', type=float, default=1e5)
     p.add_argument('--steps', type=int, default=200)
     p.add_argument('--threads', type=int, default=1)
+    p.add_argument('--smoke', action='store_true',
+                   help='tiny runs that only check that the script works')
     a = p.parse_args()
+    if a.smoke:
+        a.repeat, a.particles, a.steps = 1, 1e3, 10
     times = {m: {'wall': [], 'cpu': []} for m in MODELS}
     with tempfile.TemporaryDirectory() as tmp:
         for rep in range(a.repeat):
@@ -111,6 +120,10 @@ def main():
             print('  %-28s %s' % (model, ', '.join('%.3f' % t
                                                   for t in times[model][kind])))
     if abs(ratio['cpu'] - 1) > 0.03:
+        if a.smoke:
+            print('the CPU-time ratio is not within 3 % of 1 (a smoke run: '
+                  'no verdict)')
+            return 0
         print('FAILED: the CPU-time ratio is not within 3 % of 1')
         return 1
     return 0

@@ -33,6 +33,13 @@ several at once, each on one thread (the numbers do not depend on it).
 
   /usr/bin/python3 benchmarks/interface_reflection.py [--binary build/spall]
         [--output doc/figures] [--jobs 2] [--only pulse,width,dilation,3d]
+        [--smoke]
+
+--smoke (ctest benchmarks/interface_reflection) runs one row of each study at
+10 sizes per pulse (with a dilation of 1.4, which is refused, so that the
+refused row is written too), and writes into ./interface_reflection-smoke
+unless --output says otherwise: every line of the script, so that it cannot
+rot, in about ten runs of a few seconds.
 """
 import argparse, concurrent.futures, csv, json, math, os, subprocess, sys, tempfile
 
@@ -158,19 +165,23 @@ def arrival(s):
     return float('nan')
 
 
-def cases(only):
-    """(study, dim, sizes, width_cells, dilation) of each row."""
+def cases(only, smoke=False):
+    """(study, dim, sizes, width_cells, dilation) of each row; smoke: one
+    pulse length and the fewest values that still reach every branch."""
+    pulses = [10] if smoke else [5, 7, 10, 14, 20, 28, 40]
+    sizes = [10] if smoke else [10, 20]
+    widths = [2] if smoke else [1, 2, 3, 4, 6]
+    dilations = [1.4, 1.6] if smoke else [1.4, 1.6, 1.8, 2.0, 2.2]
     rows = []
     if 'pulse' in only:
-        rows += [('pulse', 2, s, None, DEFAULT_DILATION) for s in [5, 7, 10, 14, 20, 28, 40]]
+        rows += [('pulse', 2, s, None, DEFAULT_DILATION) for s in pulses]
     if 'width' in only:
-        rows += [('width', 2, s, w, DEFAULT_DILATION) for s in [10, 20] for w in [1, 2, 3, 4, 6]]
+        rows += [('width', 2, s, w, DEFAULT_DILATION) for s in sizes for w in widths]
     if 'dilation' in only:
-        rows += [('dilation', 2, s, None, d) for s in [10, 20] for d in [1.4, 1.6, 1.8, 2.0, 2.2]]
-        rows += [('dilation, band 3.2 h', 2, s, 3.2, d) for s in [10, 20]
-                 for d in [1.4, 1.6, 1.8, 2.0, 2.2]]
+        rows += [('dilation', 2, s, None, d) for s in sizes for d in dilations]
+        rows += [('dilation, band 3.2 h', 2, s, 3.2, d) for s in sizes for d in dilations]
     if '3d' in only:
-        rows += [('3d', 3, s, None, DEFAULT_DILATION) for s in [10, 20]]
+        rows += [('3d', 3, s, None, DEFAULT_DILATION) for s in sizes]
     return rows
 
 
@@ -250,13 +261,19 @@ def plot(rows, filename):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('--binary', default=os.path.join(ROOT, 'build', 'spall'))
-    ap.add_argument('--output', default=os.path.join(ROOT, 'doc', 'figures'))
+    ap.add_argument('--output', default=None,
+                    help='where to write (default: doc/figures)')
     ap.add_argument('--name', default='interface_reflection')
     ap.add_argument('--jobs', type=int, default=2)
     ap.add_argument('--only', default='pulse,width,dilation,3d')
+    ap.add_argument('--smoke', action='store_true',
+                    help='few runs that only check that the script works')
     a = ap.parse_args()
+    if a.output is None:
+        a.output = ('interface_reflection-smoke' if a.smoke
+                    else os.path.join(ROOT, 'doc', 'figures'))
     only = a.only.split(',')
-    table = cases(only)
+    table = cases(only, a.smoke)
     # Every distinct run: the coupled one of each row and the FE reference
     # of each (dim, sizes); FE depends on neither band nor dilation.
     keys = set()

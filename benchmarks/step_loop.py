@@ -12,16 +12,22 @@ count). Each configuration runs --repeat times; the median is reported.
 
   python3 benchmarks/step_loop.py [--binary build/spall] [--repeat 3]
           [--sizes 1e4,1e5,1e6] [--markdown doc/performance-table.md]
+          [--steps N] [--smoke]
+
+--smoke (ctest benchmarks/step_loop) runs every configuration once on about
+500 particles for 10 steps: seconds, and every line of the script, so that it
+cannot rot; its numbers measure nothing.
 """
 import argparse, json, os, statistics, subprocess, sys, tempfile
 
-def run(binary, n_target, threads, stabilization, out):
+def run(binary, n_target, threads, stabilization, out, steps=None):
     h = 0.01
     # A cube-ish box with about n_target particles at spacing h.
     side = round(n_target ** (1.0 / 3.0))
     nx, ny, nz = side, side, max(1, round(n_target / side / side))
     n = nx * ny * nz
-    steps = max(10, int(2e7 / n))
+    # About 2e7 particle-steps per run unless told.
+    steps = steps or max(10, int(2e7 / n))
     dt = 1e-6  # below the stable step of concrete at h = 1 cm (2.2e-6 s)
     args = [binary, '--threads', str(threads),
             '--set', 'Geometry/Particle spacing=%g' % h,
@@ -48,7 +54,7 @@ def run(binary, n_target, threads, stabilization, out):
             'neighbors': s['neighbors_per_particle'],
             'bytes': s['bytes_per_particle'],
             'rss': s['peak_memory_bytes'] / s['n_particles'],
-            'setup': t['particles and shape functions']}
+            'setup': t['discretization']}
 
 def main():
     p = argparse.ArgumentParser()
@@ -57,14 +63,20 @@ def main():
     p.add_argument('--repeat', type=int, default=3)
     p.add_argument('--sizes', default='1e4,1e5,1e6')
     p.add_argument('--markdown', default=None)
+    p.add_argument('--steps', type=int, default=None,
+                   help='steps per run (default: about 2e7 particle-steps)')
+    p.add_argument('--smoke', action='store_true',
+                   help='tiny runs that only check that the script works')
     a = p.parse_args()
+    if a.smoke:
+        a.repeat, a.sizes, a.steps = 1, '500', a.steps or 10
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for size in [int(float(x)) for x in a.sizes.split(',')]:
             for stabilization in ['none', 'pair penalty']:
                 for threads in [1, 2]:
                     results = [run(a.binary, size, threads, stabilization,
-                                   os.path.join(tmp, 'run'))
+                                   os.path.join(tmp, 'run'), a.steps)
                                for _ in range(a.repeat)]
                     r = dict(results[0])
                     r['rate'] = statistics.median(x['rate'] for x in results)
