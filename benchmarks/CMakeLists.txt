@@ -28,25 +28,44 @@ foreach(candidate /usr/bin/python3 ${Python3_EXECUTABLE})
   endif()
 endforeach()
 
-# spall_benchmark_smoke(<script> <python> [arguments...]): the test
-# benchmarks/<script>, <script>.py --smoke --binary spall [arguments...].
-function(spall_benchmark_smoke script python)
-  set(output ${CMAKE_CURRENT_BINARY_DIR}/smoke/${script})
+# spall_benchmark(<test> <script> <python> [arguments...]): the test
+# benchmarks/<test>, <script>.py --binary spall [arguments...], run in
+# build/benchmarks/<test>/, label "benchmarks".
+function(spall_benchmark test script python)
+  set(output ${CMAKE_CURRENT_BINARY_DIR}/${test})
   if(python)
-    add_test(NAME benchmarks/${script}
-      COMMAND ${python} ${CMAKE_CURRENT_SOURCE_DIR}/${script}.py --smoke
+    add_test(NAME benchmarks/${test}
+      COMMAND ${python} ${CMAKE_CURRENT_SOURCE_DIR}/${script}.py
         --binary $<TARGET_FILE:spall-bin> ${ARGN})
   else()
-    add_test(NAME benchmarks/${script}
+    add_test(NAME benchmarks/${test}
       COMMAND sh -c "echo 'no Python interpreter with matplotlib: ${script}.py not run' && exit 77")
   endif()
   file(MAKE_DIRECTORY ${output})
-  set_tests_properties(benchmarks/${script} PROPERTIES
+  set_tests_properties(benchmarks/${test} PROPERTIES
     LABELS benchmarks TIMEOUT 300 SKIP_RETURN_CODE 77
     WORKING_DIRECTORY ${output})
 endfunction()
 
-spall_benchmark_smoke(step_loop ${Python3_EXECUTABLE} --markdown step_loop.md)
-spall_benchmark_smoke(effects_overhead ${Python3_EXECUTABLE})
-spall_benchmark_smoke(coupled_cost "${SPALL_PLOT_PYTHON}" --output .)
-spall_benchmark_smoke(interface_reflection "${SPALL_PLOT_PYTHON}" --output .)
+spall_benchmark(step_loop step_loop ${Python3_EXECUTABLE} --smoke
+  --markdown step_loop.md)
+spall_benchmark(effects_overhead effects_overhead ${Python3_EXECUTABLE}
+  --smoke)
+# --agree 1,1: the agreement check's code runs; the smoke slab (1 cm cells,
+# a 2-cell patch) is too coarse for the three to agree closely.
+spall_benchmark(coupled_cost coupled_cost "${SPALL_PLOT_PYTHON}" --smoke
+  --agree 1,1 --output .)
+spall_benchmark(interface_reflection interface_reflection
+  "${SPALL_PLOT_PYTHON}" --smoke --output .)
+
+# A validation run that CI skips (label long, about 3 minutes): the 3D slab of
+# parameter_files/slab-impact-zone-3d.prm (129,600 cells) run coupled, efg
+# and fe, whose back-face probe must agree (v_z peak and half-peak arrival,
+# each of efg and fe against coupled). Measured: peaks efg -1.7 %, fe
+# -0.9 %; arrivals efg -0.3 %, fe -2.0 %. Bounds 2.5 % and 3 %: the
+# measured differences and a margin for compiler and library changes (the
+# runs are deterministic).
+spall_benchmark(coupled_cost_agreement coupled_cost "${SPALL_PLOT_PYTHON}"
+  --repeat 1 --threads 1 --agree 0.025,0.03 --output .)
+set_tests_properties(benchmarks/coupled_cost_agreement PROPERTIES
+  LABELS long TIMEOUT 1800)

@@ -23,13 +23,19 @@ coupled_cost.png (the probe histories) into --output.
 
   /usr/bin/python3 benchmarks/coupled_cost.py [--binary build/spall]
         [--repeat 3] [--threads 1,2] [--output doc/figures] [--smoke]
+        [--agree PEAK,ARRIVAL]
+
+--agree makes it a validation run (ctest benchmarks/coupled_cost_agreement,
+label long): it exits with 1 unless efg and fe each match the coupled run's
+probe peak within PEAK and its half-peak arrival within ARRIVAL (relative),
+so that the costs compare runs that give the same answer.
 
 --smoke (ctest benchmarks/coupled_cost) runs the three discretisations once,
 on one thread, on a small slab (SMOKE_SET below), and writes into
 ./coupled_cost-smoke unless --output says otherwise: seconds, and every line
 of the script, so that it cannot rot; its numbers measure nothing.
 """
-import argparse, csv, json, os, statistics, subprocess, tempfile, time
+import argparse, csv, json, os, statistics, subprocess, sys, tempfile, time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, '..'))
@@ -110,6 +116,9 @@ def main():
     ap.add_argument('--name', default='coupled_cost')
     ap.add_argument('--smoke', action='store_true',
                     help='tiny runs that only check that the script works')
+    ap.add_argument('--agree', default=None, metavar='PEAK,ARRIVAL',
+                    help='fail unless efg and fe match coupled at the probe within '
+                         'these relative differences')
     a = ap.parse_args()
     overrides = SMOKE_SET if a.smoke else []
     if a.smoke:
@@ -193,6 +202,17 @@ def main():
     fig.tight_layout()
     fig.savefig(base + '.png', dpi=80)
 
+    if a.agree:
+        tolerance = dict(zip(['peak', 'arrival'], (float(x) for x in a.agree.split(','))))
+        bad = ['%d thread(s): %s / coupled %s - 1 = %+.4f, bound %g'
+               % (n, d, k, med[(n, d)][k] / med[(n, 'coupled')][k] - 1, tol)
+               for n in threads for d in ['efg', 'fe'] for k, tol in tolerance.items()
+               if not abs(med[(n, d)][k] / med[(n, 'coupled')][k] - 1) < tol]
+        print('\n'.join(['DISAGREE: ' + b for b in bad]) if bad else
+              'efg and fe agree with coupled within %s' % a.agree)
+        return 1 if bad else 0
+    return 0
+
 
 if __name__ == '__main__':
-    main()
+    sys.exit(main())
