@@ -62,9 +62,9 @@ spall_benchmark(interface_reflection interface_reflection
 # parameter_files/slab-impact-zone-3d.prm (129,600 cells) run coupled, efg
 # and fe, whose back-face probe must agree (v_z peak and half-peak arrival,
 # each of efg and fe against coupled). Measured: peaks efg -1.7 %, fe
-# -0.9 %; arrivals efg -0.3 %, fe -2.0 %. Bounds 2.5 % and 3 %: the
-# measured differences and a margin for compiler and library changes (the
-# runs are deterministic).
+# -0.9 to -1.1 % (doc/figures/coupled_cost.md and a run of this test);
+# arrivals efg -0.3 %, fe -2.0 %. Bounds 2.5 % and 3 %: the largest
+# measured differences with a margin of 0.8 and 1 point.
 spall_benchmark(coupled_cost_agreement coupled_cost "${SPALL_PLOT_PYTHON}"
   --repeat 1 --threads 1 --agree 0.025,0.03 --output .)
 set_tests_properties(benchmarks/coupled_cost_agreement PROPERTIES
