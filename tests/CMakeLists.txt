@@ -26,7 +26,7 @@ foreach(source ${SPALL_TEST_SOURCES})
   add_test(NAME ${subsystem}/${name} COMMAND ${target})
   set_tests_properties(${subsystem}/${name} PROPERTIES
     ENVIRONMENT "SPALL_BINARY=$<TARGET_FILE:spall-bin>;SPALL_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
-    TIMEOUT 900)
+    TIMEOUT 900 SKIP_RETURN_CODE 77)
   if(${subsystem}/${name} IN_LIST SPALL_LONG_TESTS)
     set_tests_properties(${subsystem}/${name} PROPERTIES LABELS long)
   endif()
