@@ -204,10 +204,11 @@ def main():
 
     if a.agree:
         tolerance = dict(zip(['peak', 'arrival'], (float(x) for x in a.agree.split(','))))
-        bad = ['%d thread(s): %s / coupled %s - 1 = %+.4f, bound %g'
-               % (n, d, k, med[(n, d)][k] / med[(n, 'coupled')][k] - 1, tol)
-               for n in threads for d in ['efg', 'fe'] for k, tol in tolerance.items()
-               if not abs(med[(n, d)][k] / med[(n, 'coupled')][k] - 1) < tol]
+        differences = [(n, d, k, med[(n, d)][k] / med[(n, 'coupled')][k] - 1, tol)
+                       for n in threads for d in ['efg', 'fe']
+                       for k, tol in tolerance.items()]
+        bad = ['%d thread(s): %s / coupled %s - 1 = %+.4f, bound %g' % x
+               for x in differences if not abs(x[3]) < x[4]]
         print('\n'.join(['DISAGREE: ' + b for b in bad]) if bad else
               'efg and fe agree with coupled within %s' % a.agree)
         return 1 if bad else 0
