@@ -61,7 +61,7 @@ namespace Spall
 
       /**
        * Preset "hanchak 48 MPa": exactly the constants of
-       * /work/shared/data/hjc_48MPa.csv (Holmquist, Johnson & Cook 1993).
+       * data/hjc_48MPa.csv (Holmquist, Johnson & Cook 1993).
        */
       static HJCConstants hanchak_48MPa();
 
@@ -78,8 +78,8 @@ namespace Spall
 
     /**
      * The Holmquist-Johnson-Cook (HJC) concrete model as in LS-DYNA
-     * *MAT_111, model "holmquist johnson cook" (DESIGN.md §7). Parameters in
-     * subsection "Material/Holmquist johnson cook"; doc/material-hjc.md has
+     * *MAT_111, model "holmquist johnson cook" (doc/design.md §7). Parameters
+     * in subsection "Material/Holmquist johnson cook"; doc/material-hjc.md has
      * every equation and where it departs from LS-DYNA.
      *
      * - Pressure P (compression positive) from the volumetric strain
