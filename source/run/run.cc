@@ -152,7 +152,7 @@ namespace Spall
         return s.str();
       });
 
-    // One pass per time level t^n (DESIGN.md §6): the trial velocity to
+    // One pass per time level t^n (doc/design.md §6): the trial velocity to
     // t^{n+1/2} and its constraint correction (a reaction force at t^n);
     // then the energies of t^n are complete and checked, and written;
     // then the displacement to t^{n+1} and the forces there.

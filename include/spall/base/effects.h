@@ -32,7 +32,7 @@ namespace Spall
   } // namespace EffectName
 
   /**
-   * The physical effects a scene asks for (DESIGN.md §2: effects are
+   * The physical effects a scene asks for (doc/design.md §2: effects are
    * composed, not branched). All are off by default; an effect that is off
    * allocates nothing and costs nothing in the step loop, so a scene with no
    * effect on is a purely elastic, contact-free run.

@@ -49,7 +49,7 @@ namespace Spall
 
 
     /**
-     * The explicit loop of a model (DESIGN.md §6): (damped) central
+     * The explicit loop of a model (doc/design.md §6): (damped) central
      * differences with lumped masses, v^{n+1/2} = v^{n-1/2} + dt a^n,
      * velocity constraints after each velocity update, u^{n+1} = u^n +
      * dt v^{n+1/2}, forces at t^{n+1}; and the energy bookkeeping of each
