@@ -1,0 +1,86 @@
+// A suddenly applied pressure on the end of a laterally confined bar
+// (issue 15): parameter_files/wave-bar-coupled.prm (2 m x 4 cm, plane
+// strain, symmetry planes on the long sides, EFG zone 0.8 <= x <= 1.0 when
+// coupled) with its velocity pulse replaced by a pressure step p on x = 0.
+// d'Alembert: behind the front x = c t the bar carries sigma_xx = -p and
+// moves at v = p / (rho c), ahead of it nothing. Checked at the two probes
+// of the scene (x = 0.4 m ahead of the zone, x = 1.4 m behind it) as fe,
+// efg and coupled.
+#include <gtest/gtest.h>
+
+#include "../test_utilities.h"
+
+#include <cmath>
+#include <iostream>
+
+namespace
+{
+  const double rho = 2440, E = 35.7e9, nu = 0.2, p = 1e6;
+  const double c = std::sqrt(E * (1 - nu) / ((1 + nu) * (1 - 2 * nu)) / rho);
+
+  void
+  check_bar(const std::string &discretization)
+  {
+    Spall::RunResult  result;
+    const std::string dir = SpallTest::run_scene(
+      "wave-bar-coupled.prm",
+      "pressure-bar-" + discretization,
+      {"Discretization=" + discretization,
+       "Boundary conditions/Velocity boundaries=",
+       "Boundary conditions/Pressure boundaries=0",
+       "Boundary conditions/Pressure/Function expression=1e6"},
+      &result);
+    ASSERT_EQ(result.status, "completed") << result.message;
+    const auto   probes = SpallTest::read_csv(dir + "/probes.csv");
+    const auto  &t      = probes.at("time");
+    const double x[]    = {0.4, 1.4};
+    for (unsigned int i = 0; i < 2; ++i)
+      {
+        const auto &s = probes.at("p" + std::to_string(i) + "_sxx");
+        const auto &v = probes.at("p" + std::to_string(i) + "_vx");
+        // The discrete front is dispersive: it rings for a few tenths of
+        // a metre behind x = c t. Compare the mean over the times when
+        // the front has passed by more than 0.3 m (about 75 microseconds)
+        // and the first step ahead of its arrival (the precursor of the
+        // dispersive front is below 1e-3 p 0.1 m ahead of it).
+        double       mean_s = 0, mean_v = 0, ahead = 0;
+        unsigned int n = 0;
+        for (unsigned int k = 0; k < t.size(); ++k)
+          if (t[k] > (x[i] + 0.3) / c)
+            {
+              mean_s += s[k];
+              mean_v += v[k];
+              ++n;
+            }
+          else if (t[k] < (x[i] - 0.1) / c)
+            ahead = std::max(ahead, std::abs(s[k]));
+        ASSERT_GT(n, 10u);
+        mean_s /= n;
+        mean_v /= n;
+        const double e_s = mean_s / -p - 1, e_v = mean_v / (p / (rho * c)) - 1;
+        std::cout << discretization << " x = " << x[i] << ": mean sigma_xx "
+                  << e_s << ", mean v_x " << e_v << " relative, ahead "
+                  << ahead / p << " p (" << n << " steps)\n";
+        EXPECT_LT(std::abs(e_s), 0.01);
+        EXPECT_LT(std::abs(e_v), 0.01);
+        EXPECT_LT(ahead, 0.01 * p);
+      }
+  }
+} // namespace
+
+
+
+TEST(PressureBar, FiniteElements)
+{
+  check_bar("fe");
+}
+
+TEST(PressureBar, Particles)
+{
+  check_bar("efg");
+}
+
+TEST(PressureBar, Coupled)
+{
+  check_bar("coupled");
+}
