@@ -98,6 +98,8 @@ namespace Spall
       std::vector<double>            characteristic_length;
       /** Energy weight times 2 pi r (empty if both are 1). */
       std::vector<double> point_weight;
+      /** The energy weight alpha of a cell, at its centre (empty: 1). */
+      WeightFunction cell_weight;
       /** Active cell index of each (batch, lane), -1 for empty lanes. */
       std::vector<int> cell_of_lane;
       /** (batch n_lanes + lane) of each owned active cell, -1 otherwise. */
@@ -148,6 +150,7 @@ namespace Spall
             throw InputError("", s.str());
           }
       boundary_id_set.clear();
+      cell_weight = weight;
       for (const auto id : mesh.get_boundary_ids())
         boundary_id_set.insert(id);
       triangulation.copy_triangulation(mesh);
@@ -659,11 +662,15 @@ namespace Spall
               {
                 face_values.reinit(cell, f);
                 cell->get_dof_indices(dofs);
+                // A face of the overlap band carries alpha of the pressure,
+                // the particles of the band the rest.
+                const double alpha =
+                  impl->cell_weight ? impl->cell_weight(cell->center()) : 1.0;
                 for (unsigned int q = 0; q < face_values.n_quadrature_points;
                      ++q)
                   {
                     const double w =
-                      face_values.JxW(q) *
+                      alpha * face_values.JxW(q) *
                       impl->volume_factor(face_values.quadrature_point(q));
                     for (unsigned int i = 0; i < impl->fe.n_dofs_per_cell();
                          ++i)

@@ -21,12 +21,15 @@ namespace Spall
 
 
   template <int dim>
-  ParticleBoundary<dim>::ParticleBoundary(const EFG::Subdomain<dim> &subdomain,
-                                          const Idealization idealization,
-                                          const unsigned int offset)
+  ParticleBoundary<dim>::ParticleBoundary(
+    const EFG::Subdomain<dim>       &subdomain,
+    const Idealization               idealization,
+    const unsigned int               offset,
+    const Coupling::Conversion<dim> *conversion)
     : subdomain(subdomain)
     , idealization(idealization)
     , offset(offset)
+    , conversion(conversion)
     , faces(EFG::boundary_faces(subdomain.particles()))
   {}
 
@@ -83,9 +86,16 @@ namespace Spall
       if (std::find(ids.begin(), ids.end(), face.boundary_id) != ids.end())
         for (unsigned int k = face.first_point; k < face.end_point; ++k)
           {
-            const double scale = (idealization == Idealization::axisymmetric
-                                    ? 2 * M_PI * cloud.face_point[k][0]
-                                    : 1.0);
+            // The particle's energy weight 1 - alpha (its index before the
+            // subdomain sorted the particles).
+            const double weight =
+              conversion ? 1.0 - conversion->particle_fe_weight
+                                   [subdomain.original_index()[face.particle]]
+                         : 1.0;
+            const double scale =
+              weight * (idealization == Idealization::axisymmetric
+                          ? 2 * M_PI * cloud.face_point[k][0]
+                          : 1.0);
             x.push_back(cloud.face_point[k]);
             weights.push_back(scale * cloud.face_weighted_normal[k]);
           }

@@ -290,8 +290,11 @@ namespace Spall
     if (fe_domain)
       sources.push_back(std::make_unique<MeshBoundary<dim>>(*fe_domain));
     if (particle_domain)
-      sources.push_back(std::make_unique<ParticleBoundary<dim>>(
-        *particle_domain, parameters.idealization, n_fe_nodes));
+      sources.push_back(
+        std::make_unique<ParticleBoundary<dim>>(*particle_domain,
+                                                parameters.idealization,
+                                                n_fe_nodes,
+                                                conversion.get()));
     for (const auto &s : sources)
       source_pointers.push_back(s.get());
     conditions = std::make_unique<Constraints::BoundaryConditions<dim>>(

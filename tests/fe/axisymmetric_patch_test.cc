@@ -47,15 +47,19 @@ namespace
     std::vector<dealii::Tensor<1, 2>> f(n);
     model.compute_forces(0, f, false);
 
-    // Interior nodes: more than a particle support (two spacings) inside
-    // the boundary for the particles, off the boundary for the vertices.
-    const double margin   = discretization == "fe" ? 1e-9 : 0.025;
+    // Interior nodes: off the boundary for the vertices; for the particles
+    // more than a support radius (1.6 spacings) inside, so that no
+    // boundary face point is in the support (particle rows z = 0.025,
+    // 0.035).
+    const double margin   = discretization == "fe" ? 1e-9 : 0.02;
     double       interior = 0, boundary = 0;
+    unsigned int n_interior = 0;
     for (unsigned int i = 0; i < n; ++i)
       {
         const auto &X      = model.node_positions()[i];
         const bool  inside = X[0] > 0.1 + margin && X[0] < 0.2 - margin &&
                             X[1] > margin && X[1] < 0.06 - margin;
+        n_interior += inside;
         (inside ? interior : boundary) =
           std::max(inside ? interior : boundary, f[i].norm());
       }
@@ -83,7 +87,10 @@ namespace
       for (const auto &P : model.efg()->first_piola_stress())
         stress_error = std::max(stress_error, (P - sigma).norm());
 
-    std::cout << discretization << ": max interior |f| / max boundary |f| = "
+    // The check must not be empty.
+    ASSERT_GT(n_interior, 10u);
+    std::cout << discretization << ": " << n_interior
+              << " interior nodes, max interior |f| / max boundary |f| = "
               << interior / boundary << ", max |sigma - C:eps| / |C:eps| = "
               << stress_error / sigma.norm() << "\n";
     // Round-off of sums of about 10 terms of the size of a boundary force;

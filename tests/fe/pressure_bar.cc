@@ -5,7 +5,11 @@
 // d'Alembert: behind the front x = c t the bar carries sigma_xx = -p and
 // moves at v = p / (rho c), ahead of it nothing. Checked at the two probes
 // of the scene (x = 0.4 m ahead of the zone, x = 1.4 m behind it) as fe,
-// efg and coupled.
+// efg and coupled. The same in 3D on parameter_files/wave-bar-efg.prm
+// (1 m x 4 cm x 4 cm, symmetry planes on the four long sides: the loads
+// and supports of the Hanchak quarter slab), with an EFG zone 0.4 <= x <=
+// 0.55 when coupled, probes at x = 0.3 and 0.65, ending before the
+// reflection from the free end x = 1 comes back to them.
 #include <gtest/gtest.h>
 
 #include "../test_utilities.h"
@@ -19,22 +23,23 @@ namespace
   const double c = std::sqrt(E * (1 - nu) / ((1 + nu) * (1 - 2 * nu)) / rho);
 
   void
-  check_bar(const std::string &discretization)
+  check_bar(const std::string         &scene,
+            const std::string         &discretization,
+            std::vector<std::string>   overrides,
+            const std::vector<double> &x)
   {
+    overrides.insert(overrides.end(),
+                     {"Discretization=" + discretization,
+                      "Boundary conditions/Velocity boundaries=",
+                      "Boundary conditions/Pressure boundaries=0",
+                      "Boundary conditions/Pressure/Function expression=1e6"});
     Spall::RunResult  result;
     const std::string dir = SpallTest::run_scene(
-      "wave-bar-coupled.prm",
-      "pressure-bar-" + discretization,
-      {"Discretization=" + discretization,
-       "Boundary conditions/Velocity boundaries=",
-       "Boundary conditions/Pressure boundaries=0",
-       "Boundary conditions/Pressure/Function expression=1e6"},
-      &result);
+      scene, "pressure-bar-" + scene + discretization, overrides, &result);
     ASSERT_EQ(result.status, "completed") << result.message;
-    const auto   probes = SpallTest::read_csv(dir + "/probes.csv");
-    const auto  &t      = probes.at("time");
-    const double x[]    = {0.4, 1.4};
-    for (unsigned int i = 0; i < 2; ++i)
+    const auto  probes = SpallTest::read_csv(dir + "/probes.csv");
+    const auto &t      = probes.at("time");
+    for (unsigned int i = 0; i < x.size(); ++i)
       {
         const auto &s = probes.at("p" + std::to_string(i) + "_sxx");
         const auto &v = probes.at("p" + std::to_string(i) + "_vx");
@@ -58,9 +63,10 @@ namespace
         mean_s /= n;
         mean_v /= n;
         const double e_s = mean_s / -p - 1, e_v = mean_v / (p / (rho * c)) - 1;
-        std::cout << discretization << " x = " << x[i] << ": mean sigma_xx "
-                  << e_s << ", mean v_x " << e_v << " relative, ahead "
-                  << ahead / p << " p (" << n << " steps)\n";
+        std::cout << scene << " " << discretization << " x = " << x[i]
+                  << ": mean sigma_xx " << e_s << ", mean v_x " << e_v
+                  << " relative, ahead " << ahead / p << " p (" << n
+                  << " steps)\n";
         EXPECT_LT(std::abs(e_s), 0.01);
         EXPECT_LT(std::abs(e_v), 0.01);
         EXPECT_LT(ahead, 0.01 * p);
@@ -72,15 +78,39 @@ namespace
 
 TEST(PressureBar, FiniteElements)
 {
-  check_bar("fe");
+  check_bar("wave-bar-coupled.prm", "fe", {}, {0.4, 1.4});
 }
 
 TEST(PressureBar, Particles)
 {
-  check_bar("efg");
+  check_bar("wave-bar-coupled.prm", "efg", {}, {0.4, 1.4});
 }
 
 TEST(PressureBar, Coupled)
 {
-  check_bar("coupled");
+  check_bar("wave-bar-coupled.prm", "coupled", {}, {0.4, 1.4});
+}
+
+namespace
+{
+  const std::vector<std::string> bar_3d = {
+    "Time/End time=3.3e-4",
+    "Output/Probe points=0.3, 0.02, 0.02; 0.65, 0.02, 0.02",
+    "Coupling/Zone lower corner=0.4, -1, -1",
+    "Coupling/Zone upper corner=0.55, 1, 1"};
+}
+
+TEST(PressureBar, FiniteElements3D)
+{
+  check_bar("wave-bar-efg.prm", "fe", bar_3d, {0.3, 0.65});
+}
+
+TEST(PressureBar, Particles3D)
+{
+  check_bar("wave-bar-efg.prm", "efg", bar_3d, {0.3, 0.65});
+}
+
+TEST(PressureBar, Coupled3D)
+{
+  check_bar("wave-bar-efg.prm", "coupled", bar_3d, {0.3, 0.65});
 }

@@ -138,17 +138,19 @@ TEST_P(PressureResultant, Box3D)
 
 TEST_P(PressureResultant, CylinderLateralSurface)
 {
-  // The polygonal lateral surface (id 0) of a gmsh cylinder: closed around
-  // the axis, so sum f = 0; its size is p x 2 pi R L.
-  const std::string cylinder =
-    "  set Region = cylinder\n  set Particle spacing = 0.02\n"
-    "  subsection Cylinder\n    set Radius = 0.1\n    set Length = 0.1\n"
-    "  end\n";
-  const std::string zone = "  set Zone shape = cylinder\n"
-                           "  set Zone radius = 0.05\n  set Zone length = 1\n"
-                           "  set Zone base center = 0, 0, -0.5\n";
+  // The polygonal lateral surface (id 1) of a cylinder of hexahedra from
+  // gmsh (tests/fe/data/cylinder.geo): closed around the axis, so sum f =
+  // 0 against its size p x 2 pi R L. The coupled zone x > 0.03 reaches the
+  // surface, so the band's faces are loaded from both sides.
+  const std::string cylinder = "  set Region = mesh\n  subsection Mesh\n"
+                               "    set File name = " +
+                               SpallTest::source_dir() +
+                               "/tests/fe/data/cylinder.geo\n  end\n"
+                               "end\nsubsection EFG\n  set Dilation = 2.5\n";
+  const std::string zone = "  set Zone lower corner = 0.03, -1, -1\n"
+                           "  set Zone upper corner = 1, 1, 1\n";
   check_resultant<3>("pressure-cylinder-" + GetParam(),
-                     scene_text(3, "", GetParam(), cylinder, zone, "0"),
+                     scene_text(3, "", GetParam(), cylinder, zone, "1"),
                      dealii::Tensor<1, 3>(),
                      2 * M_PI * 0.1 * 0.1,
                      true);

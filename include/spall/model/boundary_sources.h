@@ -3,6 +3,7 @@
 
 #include <spall/base/idealization.h>
 #include <spall/constraints/boundary_conditions.h>
+#include <spall/coupling/conversion.h>
 #include <spall/efg/particle_cloud.h>
 #include <spall/efg/subdomain.h>
 #include <spall/fe/subdomain.h>
@@ -15,15 +16,20 @@ namespace Spall
   /**
    * The boundary of the particles as the boundary conditions see it: the
    * face centres of the particle cells, with MLS rows over the particles
-   * (node indices offset by @p offset into the model's node set).
+   * (node indices offset by @p offset into the model's node set). In a
+   * coupled model (@p conversion not null) a pressure on a face of the
+   * overlap band is shared by the weights: the particles carry 1 - alpha
+   * of it, the FE cells alpha (FE::Subdomain::unit_pressure_load), so that
+   * the band is not loaded twice.
    */
   template <int dim>
   class ParticleBoundary : public Constraints::BoundarySource<dim>
   {
   public:
-    ParticleBoundary(const EFG::Subdomain<dim> &subdomain,
-                     const Idealization         idealization,
-                     const unsigned int         offset);
+    ParticleBoundary(const EFG::Subdomain<dim>       &subdomain,
+                     const Idealization               idealization,
+                     const unsigned int               offset,
+                     const Coupling::Conversion<dim> *conversion = nullptr);
 
     std::set<unsigned int> boundary_ids() const override;
 
@@ -37,6 +43,7 @@ namespace Spall
     const EFG::Subdomain<dim>                &subdomain;
     const Idealization                        idealization;
     const unsigned int                        offset;
+    const Coupling::Conversion<dim>          *conversion;
     const std::vector<EFG::BoundaryFace<dim>> faces;
   };
 
