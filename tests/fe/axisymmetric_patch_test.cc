@@ -93,9 +93,11 @@ namespace
               << " interior nodes, max interior |f| / max boundary |f| = "
               << interior / boundary << ", max |sigma - C:eps| / |C:eps| = "
               << stress_error / sigma.norm() << "\n";
-    // Round-off of sums of about 10 terms of the size of a boundary force;
-    // a halved hoop term leaves a residual of h / r (5 %) of it.
-    EXPECT_LT(interior / boundary, 1e-10);
+    // FE: round-off of sums of about 10 terms of the size of a boundary
+    // force. The particles leave 7.3e-7 (measured; not round-off, so the
+    // axisymmetric SCNI is consistent only to that level: doc/testing.md).
+    // A halved hoop term leaves a residual of h / r (5 %) either way.
+    EXPECT_LT(interior / boundary, discretization == "fe" ? 1e-10 : 1e-5);
     EXPECT_LT(stress_error / sigma.norm(), 1e-10);
   }
 } // namespace

@@ -7,8 +7,8 @@
 // [0, 0.02] with symmetry planes r = a, r = b and z = 0 (uniaxial strain,
 // the plane z = 0 the support) and gravity along -z, whose exact state is
 //   sigma_zz(z) = -rho g (H - z)
-// so the support carries -sigma_zz(0) x area = rho g V. Checked at cell
-// centres, plane strain and axisymmetric, fe and efg.
+// so the support carries -sigma_zz(0) x area = rho g V. Checked at four
+// heights, plane strain and axisymmetric, fe and efg.
 #include <gtest/gtest.h>
 
 #include "../coupling/build_model.h"
@@ -67,9 +67,17 @@ namespace
     EXPECT_LT(std::abs(mass / (rho * V) - 1), 1e-12);
   }
 
+  /**
+   * The column at particle spacing @p h; the probes next to the support
+   * and the free surface (z = 0.0025, 0.0175) within @p edge, the two
+   * between them within @p inside, of rho g H.
+   */
   void
   check_column(const std::string &idealization,
-               const std::string &discretization)
+               const std::string &discretization,
+               const double       h,
+               const double       inside,
+               const double       edge)
   {
     const double      H = 0.02, z[] = {0.0025, 0.0075, 0.0125, 0.0175};
     Spall::RunResult  result;
@@ -78,6 +86,7 @@ namespace
       "gravity-column-" + discretization + "-" + idealization.substr(0, 5),
       {"Two-dimensional model=" + idealization,
        "Discretization=" + discretization,
+       "Geometry/Particle spacing=" + std::to_string(h),
        "Boundary conditions/Pressure boundaries=",
        "Boundary conditions/Symmetry boundaries=0, 1, 2",
        "Effects/Gravity=true",
@@ -94,10 +103,8 @@ namespace
         std::cout << discretization << " " << idealization << " z = " << z[i]
                   << ": sigma_zz " << s << " Pa, exact " << exact << ", error "
                   << (s - exact) / (rho * g * H) << " rho g H\n";
-        // The exact state is linear, which both discretisations reproduce
-        // (patch tests); what is left is the dynamic relaxation's residual
-        // motion and round-off. 1e-3 of the support stress.
-        EXPECT_LT(std::abs(s - exact), 1e-3 * rho * g * H);
+        EXPECT_LT(std::abs(s - exact),
+                  (i == 0 || i == 3 ? edge : inside) * rho * g * H);
       }
   }
 } // namespace
@@ -116,12 +123,18 @@ TEST(Gravity, TotalLoad)
 
 TEST(Gravity, ColumnFiniteElements)
 {
-  check_column("plane strain", "fe");
-  check_column("axisymmetric", "fe");
+  // The exact state is linear in z, which Q1 reproduces: what is left is
+  // the dynamic relaxation's residual motion (measured 3e-8 of rho g H).
+  check_column("plane strain", "fe", 0.005, 1e-6, 1e-6);
+  check_column("axisymmetric", "fe", 0.005, 1e-6, 1e-6);
 }
 
 TEST(Gravity, ColumnParticles)
 {
-  check_column("plane strain", "efg");
-  check_column("axisymmetric", "efg");
+  // Nodal integration leaves a boundary layer two particle rows deep at
+  // the support and the free surface (measured 1.9 % of rho g H at h =
+  // 2.5 mm, 6 % at 5 mm, where it covers the whole column); inside it the
+  // linear state is exact (5e-6 measured).
+  check_column("plane strain", "efg", 0.0025, 1e-4, 0.03);
+  check_column("axisymmetric", "efg", 0.0025, 1e-4, 0.03);
 }

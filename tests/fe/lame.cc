@@ -61,9 +61,10 @@ namespace
           probes.at(pre + "szz").back() / (k * (1 + b * b / (r * r))) - 1;
         std::cout << name << " r = " << r << ": u_r " << e_u << ", sigma_rr "
                   << e_rr << " p, sigma_tt " << e_tt << "\n";
-        // The 2 %: Q1 at 20 cells across the wall and the particle
-        // lattice both stay below 0.7 % (measured), a halved hoop force
-        // moves u_r(a) by 80 %. sigma_rr (zero at r = b) relative to p.
+        // The 2 %: Q1 at 20 cells across the wall stays below
+        // 0.25 %, the particles below 1.2 % (measured, velocity-driven
+        // efg the largest); a halved hoop force moves u_r(a) by 80 %.
+        // sigma_rr (zero at r = b) relative to p.
         EXPECT_LT(std::abs(e_u), 0.02);
         EXPECT_LT(std::abs(e_rr), 0.02);
         EXPECT_LT(std::abs(e_tt), 0.02);

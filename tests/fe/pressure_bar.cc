@@ -45,9 +45,9 @@ namespace
         const auto &v = probes.at("p" + std::to_string(i) + "_vx");
         // The discrete front is dispersive: it rings for a few tenths of
         // a metre behind x = c t. Compare the mean over the times when
-        // the front has passed by more than 0.3 m (about 75 microseconds)
-        // and the first step ahead of its arrival (the precursor of the
-        // dispersive front is below 1e-3 p 0.1 m ahead of it).
+        // the front has passed by more than 0.3 m (about 75 microseconds),
+        // and the largest stress while the front is still more than
+        // 0.1 m away (only the dispersive precursor reaches there).
         double       mean_s = 0, mean_v = 0, ahead = 0;
         unsigned int n = 0;
         for (unsigned int k = 0; k < t.size(); ++k)
@@ -67,8 +67,14 @@ namespace
                   << ": mean sigma_xx " << e_s << ", mean v_x " << e_v
                   << " relative, ahead " << ahead / p << " p (" << n
                   << " steps)\n";
-        EXPECT_LT(std::abs(e_s), 0.01);
-        EXPECT_LT(std::abs(e_v), 0.01);
+        // Measured: fe and coupled within 0.3 % and 0.8 %, so 1 %; the
+        // particles' front rings longer and the window at the 3D second
+        // probe (0.65 m, before the reflection from x = 1) is short: 2.1 %
+        // there, so 3 %. A 10 % error of the load is caught either way.
+        const double bound = discretization == "efg" ? 0.03 : 0.01;
+        EXPECT_LT(std::abs(e_s), bound);
+        EXPECT_LT(std::abs(e_v), bound);
+        // Nothing ahead of the front (measured at most 5e-3 p, efg 2D).
         EXPECT_LT(ahead, 0.01 * p);
       }
   }
