@@ -86,11 +86,25 @@ FAULTS = [
 ]
 
 
-def run(command, log, cwd=ROOT):
+def run(command, log, cwd=ROOT, capture=False):
+    """Run command in its own process group, killed whole on an interrupt
+    (so no compiler keeps building a mutated file after the restore)."""
     with open(log, "a") as out:
         out.write("$ " + " ".join(command) + "\n")
         out.flush()
-        return subprocess.call(command, cwd=cwd, stdout=out, stderr=subprocess.STDOUT)
+        p = subprocess.Popen(command, cwd=cwd, start_new_session=True, text=True,
+                             stdout=subprocess.PIPE if capture else out,
+                             stderr=subprocess.STDOUT)
+        try:
+            text = p.communicate()[0]
+        except BaseException:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+            raise
+        if capture:
+            out.write(text)
+            return p.returncode, text
+        return p.returncode
 
 
 def test_targets(build, regex):
@@ -165,9 +179,7 @@ def main():
                            "-j", str(args.jobs), "--timeout", "900"]
                 if args.tests:
                     command += ["-R", args.tests]
-                out = subprocess.run(command, capture_output=True, text=True).stdout
-                with open(log, "a") as f:
-                    f.write(out)
+                out = run(command, log, capture=True)[1]
                 failed = " ".join(re.findall(r"\d+ - (\S+) \(", out))
                 verdict = "killed" if failed else "survived"
         finally:
