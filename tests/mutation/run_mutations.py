@@ -134,12 +134,17 @@ def main():
     parser.add_argument("--build-dir", default=os.path.join(ROOT, "build-mutation"))
     parser.add_argument("--tests", default=None,
                         help="ctest -R regex (default: the whole suite without label long)")
-    parser.add_argument("--only", nargs="*", help="fault names to apply")
+    parser.add_argument("--only", nargs="*", help="fault names to apply, in this order")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--list", action="store_true")
     parser.add_argument("--report", help="write a Markdown table here")
     args = parser.parse_args()
-    faults = [f for f in FAULTS if not args.only or f[0] in args.only]
+    # In the order given with --only (the cheapest or most wanted first).
+    by_name = {f[0]: f for f in FAULTS}
+    unknown = [n for n in args.only or [] if n not in by_name]
+    if unknown:
+        sys.exit("unknown fault(s): " + " ".join(unknown))
+    faults = [by_name[n] for n in args.only] if args.only else FAULTS
     if args.list:
         for f in faults:
             print("%-22s %-45s %s" % (f[0], f[1], f[4]))
