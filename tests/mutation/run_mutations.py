@@ -180,8 +180,10 @@ def main():
             if build(args, targets if args.tests else [], log) != 0:
                 verdict, failed = "build failed", ""
             else:
+                # A fault can make a scene run crawl (the MLS one: minutes);
+                # a test that times out counts as failed, so as killed.
                 command = ["ctest", "--test-dir", args.build_dir, "-LE", "long",
-                           "-j", str(args.jobs), "--timeout", "900"]
+                           "-j", str(args.jobs), "--timeout", "300"]
                 if args.tests:
                     command += ["-R", args.tests]
                 out = run(command, log, capture=True)[1]
