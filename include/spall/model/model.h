@@ -267,8 +267,8 @@ namespace Spall
     std::unique_ptr<Coupling::Conversion<dim>> conversion;
     std::vector<std::unique_ptr<Constraints::BoundarySource<dim>>> sources;
     std::unique_ptr<Constraints::BoundaryConditions<dim>>          conditions;
-    Constraints::VelocityConstraints<dim> velocity_constraints;
-    std::unique_ptr<Contact::PenaltyContact<dim>>                  contact;
+    Constraints::VelocityConstraints<dim>         velocity_constraints;
+    std::unique_ptr<Contact::PenaltyContact<dim>> contact;
     /** The projectile's velocity, for a prescribed path. */
     std::unique_ptr<dealii::Function<dim>> projectile_path;
 
