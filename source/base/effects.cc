@@ -54,8 +54,10 @@ namespace Spall
       if (name == EffectName::cracking)
         return "Simulate discrete cracks: material points whose damage "
                "reaches the critical value are cut or split (node splitting, "
-               "cracking particles). Needs a material model that supports "
-               "it.";
+               "cracking particles), and particles deformed beyond the "
+               "limits of subsection Fracture are released. Needs particles "
+               "(Discretization = efg or coupled) and a material model with "
+               "damage (Effects/Damage = true).";
       if (name == EffectName::contact)
         return "Simulate contact between the projectile and the target.";
       if (name == EffectName::friction)
@@ -92,8 +94,7 @@ namespace Spall
     static const std::vector<std::string> names = {
       EffectName::damage,
       EffectName::rate_effect,
-      EffectName::pressure_function,
-      EffectName::cracking};
+      EffectName::pressure_function};
     return names;
   }
 

@@ -1,3 +1,5 @@
+#include <deal.II/base/exceptions.h>
+
 #include <spall/contact/penalty_contact.h>
 
 #include <algorithm>
@@ -28,6 +30,54 @@ namespace Spall
 
 
     template <int dim>
+    void
+    TargetPoints<dim>::replace(const std::vector<unsigned int> &which,
+                               const std::vector<unsigned int> &new_start,
+                               const std::vector<index_type>   &new_nodes,
+                               const std::vector<double> &new_coefficients,
+                               const std::vector<double> &masses)
+    {
+      AssertDimension(new_start.size(), which.size() + 1);
+      AssertDimension(masses.size(), which.size());
+      std::vector<unsigned int> s = {0};
+      std::vector<index_type>   n;
+      std::vector<double>       c;
+      n.reserve(node.size());
+      c.reserve(node.size());
+      std::size_t k = 0;
+      for (unsigned int p = 0; p < size(); ++p)
+        {
+          if (k < which.size() && which[k] == p)
+            {
+              n.insert(n.end(),
+                       new_nodes.begin() + new_start[k],
+                       new_nodes.begin() + new_start[k + 1]);
+              c.insert(c.end(),
+                       new_coefficients.begin() + new_start[k],
+                       new_coefficients.begin() + new_start[k + 1]);
+              mass[p] = masses[k];
+              ++k;
+            }
+          else
+            {
+              n.insert(n.end(),
+                       node.begin() + start[p],
+                       node.begin() + start[p + 1]);
+              c.insert(c.end(),
+                       coefficient.begin() + start[p],
+                       coefficient.begin() + start[p + 1]);
+            }
+          s.push_back(n.size());
+        }
+      Assert(k == which.size(), dealii::ExcMessage("unsorted points"));
+      start       = std::move(s);
+      node        = std::move(n);
+      coefficient = std::move(c);
+    }
+
+
+
+    template <int dim>
     PenaltyContact<dim>::PenaltyContact(const Projectile<dim>      &projectile,
                                         const ProjectileParameters &parameters,
                                         TargetPoints<dim>         &&target,
@@ -36,6 +86,7 @@ namespace Spall
       : body(projectile)
       , factor(parameters.penalty_factor)
       , mu(parameters.friction)
+
       , points(std::move(target))
       , projectile_node(projectile_node)
       , margin(search_margin)
@@ -70,7 +121,11 @@ namespace Spall
       touched.clear();
       resultant    = dealii::Tensor<1, dim>();
       n_in_contact = 0;
-      candidates   = 0;
+      // The penalty of the largest step so far: the loop shortens its last
+      // step to land on the end time, and k = factor m / dt^2 of that step
+      // would kick the points apart. The steps never grow, so this is the
+      // first one's, and k dt^2 <= factor m keeps every step stable.
+      dt_penalty = std::max(dt_penalty, dt);
 
       const dealii::Point<dim>     tip    = this->tip(u);
       const dealii::Point<dim>     centre = body.centre(tip);
@@ -91,16 +146,17 @@ namespace Spall
             points.position[p] + u[points.anchor[p]];
           if ((near - centre).norm_square() > reach * reach)
             continue;
-          ++candidates;
           dealii::Point<dim>     x = points.position[p];
           dealii::Tensor<1, dim> n;
           for (unsigned int k = points.start[p]; k < points.start[p + 1]; ++k)
             x += points.coefficient[k] * u[points.node[k]];
           const double d = body.signed_distance(x, tip, n);
-          if (!(d < 0))
+          // (A point of mass 0 has left the contact: a released particle;
+          // before the first step there is no penalty.)
+          if (!(d < 0) || points.mass[p] == 0 || !(dt_penalty > 0))
             continue;
           ++n_in_contact;
-          const double           k = factor * points.mass[p] / (dt * dt);
+          const double k = factor * points.mass[p] / (dt_penalty * dt_penalty);
           dealii::Tensor<1, dim> f = (k * -d) * n;
           if (mu > 0)
             {
@@ -115,7 +171,7 @@ namespace Spall
                 {
                   const double magnitude =
                     std::min(mu * f.norm(),
-                             factor * points.mass[p] / dt * speed);
+                             factor * points.mass[p] / dt_penalty * speed);
                   const dealii::Tensor<1, dim> f_t = -magnitude / speed * v_t;
                   friction_power += f_t * v_t;
                   f += f_t;

@@ -215,6 +215,35 @@ namespace Spall
 
 
     template <int dim>
+    Subdomain<dim>::~Subdomain() = default;
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::enable_fracture()
+    {
+      fracture_enabled = true;
+    }
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::set_deformation_limits(const double min_ratio,
+                                           const double max_ratio,
+                                           const double max_strain)
+    {
+      AssertThrow(min_ratio >= 0 && max_ratio > min_ratio && max_strain > 0,
+                  dealii::ExcMessage("invalid deformation limits"));
+      min_volume_ratio     = min_ratio;
+      max_volume_ratio     = max_ratio;
+      max_principal_strain = max_strain;
+    }
+
+
+
+    template <int dim>
     void
     Subdomain<dim>::setup()
     {
@@ -279,7 +308,9 @@ namespace Spall
     void
     Subdomain<dim>::compute_shape_functions()
     {
-      const NeighborSearch<dim>    search(cloud.position, support_radius);
+      auto kept =
+        std::make_unique<NeighborSearch<dim>>(cloud.position, support_radius);
+      const NeighborSearch<dim>   &search = *kept;
       const MLSShapeFunctions<dim> mls(
         Kernel{parameters.kernel, parameters.exponential_shape});
 
@@ -291,6 +322,8 @@ namespace Spall
       // particle, so the set-up peaks at the size of the result.
       allocate_rows(search);
       fill_rows(search, mls);
+      if (fracture_enabled)
+        this->search = std::move(kept);
     }
 
 
@@ -522,6 +555,8 @@ namespace Spall
       velocity.assign(n, dealii::Tensor<1, dim>());
       F.assign(n, identity());
       P.assign(n, Material::Tensor2());
+      if (fracture_enabled)
+        previous_displacement.assign(n, dealii::Tensor<1, dim>());
       state.assign(std::size_t(n) * n_state, 0.0);
       for (unsigned int i = 0; i < n; ++i)
         material.initialize_state(state.data() + std::size_t(i) * n_state);
@@ -569,6 +604,9 @@ namespace Spall
     void
     Subdomain<dim>::release_cell_faces()
     {
+      // Fracture rebuilds rows from the face points during the run.
+      if (fracture_enabled)
+        return;
       // Swapping with empty vectors frees the memory (clear() would not).
       std::vector<unsigned int>().swap(cloud.face_start);
       std::vector<dealii::Point<dim>>().swap(cloud.face_point);
@@ -627,12 +665,14 @@ namespace Spall
                                   const bool                    probe,
                                   const dealii::Tensor<1, dim> *u,
                                   dealii::Tensor<1, dim>       *f,
-                                  double &stabilization_energy)
+                                  double &stabilization_energy,
+                                  std::vector<unsigned int> *flags)
     {
       constexpr unsigned int chunk = 64;
       Material::Tensor2      Fc[chunk], Pc[chunk];
       dealii::Tensor<2, dim> Q[chunk];
       double                 band[chunk];
+      bool                   frozen[chunk] = {};
       std::vector<double>    scratch_state(probe ? chunk * n_state : 0);
       const bool             axisymmetric =
         (dim == 2 && idealization == Idealization::axisymmetric);
@@ -648,38 +688,70 @@ namespace Spall
         {
           const unsigned int nc = std::min(chunk, end - c0);
 
-          // Gather: deformation gradients of the chunk.
+          // Gather: deformation gradients of the chunk, F = I + sum_J u_J
+          // (x) G_IJ. With fracture the rows change during the run, and F
+          // is accumulated from the increments instead, F^{n+1} = F^n +
+          // sum_J (u_J - u_J^n) (x) G_IJ, so that a rebuilt row does not
+          // make the strain jump (the same for a fixed row).
+          const bool incremental = fracture_enabled;
           for (unsigned int i = 0; i < nc; ++i)
             {
               const unsigned int     I = c0 + i;
               dealii::Tensor<2, dim> H;
+              double                 ur = 0;
               for (unsigned int k = gradient.start[I];
                    k < gradient.start[I + 1];
                    ++k)
                 {
-                  const auto &uJ = u[node[k]];
-                  const auto &g  = G[k];
+                  dealii::Tensor<1, dim> uJ = u[node[k]];
+                  if (incremental)
+                    uJ -= previous_displacement[node[k]];
+                  const auto &g = G[k];
                   for (unsigned int a = 0; a < dim; ++a)
                     for (unsigned int b = 0; b < dim; ++b)
                       H[a][b] += uJ[a] * g[b];
+                  if (axisymmetric)
+                    ur += value[k] * uJ[0];
                 }
               Material::Tensor2 &FI = Fc[i];
-              FI                    = Material::Tensor2();
+              if (incremental)
+                FI = F[I];
+              else
+                {
+                  FI = Material::Tensor2();
+                  for (unsigned int a = 0; a < 3; ++a)
+                    FI[a][a] = 1.0;
+                }
               for (unsigned int a = 0; a < dim; ++a)
                 for (unsigned int b = 0; b < dim; ++b)
-                  FI[a][b] = H[a][b];
-              for (unsigned int a = 0; a < 3; ++a)
-                FI[a][a] += 1.0;
+                  FI[a][b] += H[a][b];
               if (axisymmetric)
-                {
-                  double ur = 0;
-                  for (unsigned int k = gradient.start[I];
-                       k < gradient.start[I + 1];
-                       ++k)
-                    ur += value[k] * u[node[k]][0];
-                  FI[2][2] = 1.0 + ur / cloud.position[I][0];
-                }
+                FI[2][2] =
+                  (incremental ? F[I][2][2] : 1.0) + ur / cloud.position[I][0];
             }
+
+          // Fracture: released particles and deformations beyond the
+          // limits never reach the material: the point keeps its last
+          // accepted state (F_old, no change over the step) and carries no
+          // stress.
+          unsigned int n_frozen = 0;
+          if (fracture_enabled)
+            for (unsigned int i = 0; i < nc; ++i)
+              {
+                const unsigned int I = c0 + i;
+                frozen[i]            = is_released(I);
+                if (!frozen[i] && !within_limits(Fc[i]))
+                  {
+                    frozen[i] = true;
+                    if (flags)
+                      flags->push_back(I);
+                  }
+                if (frozen[i])
+                  {
+                    Fc[i] = F[I];
+                    ++n_frozen;
+                  }
+              }
 
           // Material update of the chunk.
           for (unsigned int i = 0; i < nc; ++i)
@@ -719,6 +791,11 @@ namespace Spall
                 "): " + e.what());
             }
 
+          if (n_frozen > 0)
+            for (unsigned int i = 0; i < nc; ++i)
+              if (frozen[i])
+                Pc[i] = Material::Tensor2();
+
           // Stabilisation: direct pair forces and the stress-like term Q.
           if (stabilized)
             for (unsigned int i = 0; i < nc; ++i)
@@ -739,7 +816,10 @@ namespace Spall
                      ++k)
                   {
                     const unsigned int J = node[k];
-                    if (J == I)
+                    // (Fracture: a node cut off by a crack, or released,
+                    // has no coefficients left in the row.)
+                    if (J == I || (fracture_enabled && value[k] == 0 &&
+                                   G[k].norm_square() == 0))
                       continue;
                     const dealii::Tensor<1, dim> X_IJ = cloud.position[J] - XI;
                     const double                 c = c_I / X_IJ.norm_square();
@@ -823,10 +903,34 @@ namespace Spall
       const unsigned int  n        = n_particles();
       const unsigned int  n_blocks = block_start.size() - 1;
       std::vector<double> energy(n_blocks, 0.0);
+      const bool          flagging = fracture_enabled && !probe;
+      if (flagging)
+        {
+          block_flagged.resize(n_blocks);
+          for (auto &b : block_flagged)
+            b.clear();
+        }
+      auto collect_flagged = [&]() {
+        if (!flagging)
+          return;
+        flagged.clear();
+        for (const auto &b : block_flagged)
+          flagged.insert(flagged.end(), b.begin(), b.end());
+      };
       if (n_blocks == 1)
         {
           std::fill(force, force + n, dealii::Tensor<1, dim>());
-          process_block(0, n, dt, probe, u, force, energy[0]);
+          process_block(0,
+                        n,
+                        dt,
+                        probe,
+                        u,
+                        force,
+                        energy[0],
+                        flagging ? &block_flagged[0] : nullptr);
+          collect_flagged();
+          if (flagging)
+            std::copy(u, u + n, previous_displacement.begin());
           return energy[0];
         }
 
@@ -845,10 +949,14 @@ namespace Spall
                             probe,
                             u,
                             buffer.data(),
-                            energy[b]);
+                            energy[b],
+                            flagging ? &block_flagged[b] : nullptr);
             }
         },
         tbb::static_partitioner());
+      collect_flagged();
+      if (flagging)
+        std::copy(u, u + n, previous_displacement.begin());
 
       // Reduce in block order, so the sum does not depend on scheduling.
       tbb::parallel_for(tbb::blocked_range<unsigned int>(0, n, 4096),

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <numeric>
 #include <set>
 #include <sstream>
 
@@ -72,6 +73,17 @@ namespace Spall
     if (discretization == Discretization::coupled)
       coupling.parse_parameters(prm, dim);
     boundary_conditions.parse_parameters(prm, dim);
+    cracking = effects.cracking;
+    if (cracking)
+      {
+        if (discretization == Discretization::fe)
+          throw InputError("Effects/Cracking",
+                           "cracks are simulated in the particles (the "
+                           "cracking particles method); with Discretization "
+                           "= fe there are none: use efg or coupled, or set "
+                           "Effects/Cracking = false");
+        fracture.parse_parameters(prm);
+      }
     contact = effects.contact;
     if (contact)
       projectile.parse_parameters(prm,
@@ -234,7 +246,25 @@ namespace Spall
                                                   conversion->particles));
       }
     if (particle_domain)
-      particle_domain->setup();
+      {
+        if (parameters.cracking)
+          particle_domain->enable_fracture();
+        particle_domain->setup();
+      }
+    if (parameters.cracking)
+      {
+        const auto names = material.state_variable_names();
+        const auto damage =
+          std::find(names.begin(), names.end(), std::string("damage"));
+        if (damage == names.end())
+          throw InputError("Effects/Cracking",
+                           "a particle cracks when its damage reaches "
+                           "Fracture/Critical damage, and this material "
+                           "has no damage variable: use a model with damage "
+                           "(viscous damage, HJC) and Effects/Damage = true");
+        fracture = std::make_unique<Fracture::CrackingParticles<dim>>(
+          parameters.fracture, *particle_domain, damage - names.begin());
+      }
     if (mode == Discretization::efg)
       return;
 
@@ -351,6 +381,17 @@ namespace Spall
                        nodes,
                        coefficients);
           }
+        // Which points belong to which particle, for fracture.
+        contact_point_start.assign(cloud.n_particles() + 1, 0);
+        for (unsigned int p = 0; p < x.size(); ++p)
+          ++contact_point_start[owner[p] + 1];
+        for (unsigned int i = 0; i < cloud.n_particles(); ++i)
+          contact_point_start[i + 1] += contact_point_start[i];
+        contact_point.resize(x.size());
+        std::vector<unsigned int> fill(contact_point_start.begin(),
+                                       contact_point_start.end() - 1);
+        for (unsigned int p = 0; p < x.size(); ++p)
+          contact_point[fill[owner[p]]++] = p;
         for (unsigned int i = 0; i < cloud.n_particles(); ++i)
           largest_spacing = std::max(largest_spacing, cloud.spacing[i]);
       }
@@ -470,12 +511,90 @@ namespace Spall
     if (particle_domain)
       stabilization = particle_domain->compute_forces(
         displacement.data() + n_fe_nodes, dt, force.data() + n_fe_nodes, probe);
+    if (fracture && !probe)
+      {
+        time += dt;
+        update_fracture();
+      }
     if (contact)
       {
         force[contact->node()] = dealii::Tensor<1, dim>();
         contact->add_forces(displacement, velocity, dt, force, probe);
       }
     return stabilization;
+  }
+
+
+
+  template <int dim>
+  double
+  Model<dim>::released_kinetic_energy() const
+  {
+    double energy = 0;
+    if (fracture)
+      for (unsigned int i = 0; i < n_particles(); ++i)
+        if (particle_domain->is_released(i))
+          energy += 0.5 * lumped_mass[n_fe_nodes + i] *
+                    velocity[n_fe_nodes + i].norm_square();
+    return energy;
+  }
+
+
+
+  template <int dim>
+  void
+  Model<dim>::update_fracture()
+  {
+    const std::vector<unsigned int> changed = fracture->update(time);
+    if (!contact || changed.empty())
+      return;
+    // The contact points of the changed particles, with the shape
+    // functions as cut by the cracks; released particles leave the
+    // contact (mass 0), as eroded elements do.
+    Contact::TargetPoints<dim>     &target = contact->target_for_update();
+    std::vector<unsigned int>       which, owner;
+    std::vector<dealii::Point<dim>> x;
+    for (const unsigned int i : changed)
+      for (unsigned int k = contact_point_start[i];
+           k < contact_point_start[i + 1];
+           ++k)
+        {
+          which.push_back(contact_point[k]);
+          owner.push_back(i);
+        }
+    std::vector<unsigned int> order(which.size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), [&](unsigned int a, unsigned int b) {
+      return which[a] < which[b];
+    });
+    std::vector<unsigned int> sorted_which, sorted_owner;
+    for (const unsigned int k : order)
+      {
+        sorted_which.push_back(which[k]);
+        sorted_owner.push_back(owner[k]);
+        x.push_back(target.position[which[k]]);
+      }
+    EFG::CSRRows<double> rows =
+      particle_domain->shape_values_at(x, sorted_owner, fracture->visibility());
+    for (auto &J : rows.node)
+      J += n_fe_nodes;
+    std::vector<double> masses(sorted_which.size());
+    for (unsigned int k = 0; k < sorted_which.size(); ++k)
+      {
+        const unsigned int p = sorted_which[k];
+        masses[k] =
+          particle_domain->is_released(sorted_owner[k]) ? 0.0 : target.mass[p];
+        // The point must not jump: its reference position absorbs the
+        // difference between the old and the new rows' displacement.
+        dealii::Tensor<1, dim> jump;
+        for (unsigned int j = target.start[p]; j < target.start[p + 1]; ++j)
+          jump += target.coefficient[j] * displacement[target.node[j]];
+        for (unsigned int j = rows.start[k]; j < rows.start[k + 1]; ++j)
+          jump -= rows.coefficient[j] * displacement[rows.node[j]];
+        target.position[p] += jump;
+      }
+    target.replace(
+      sorted_which, rows.start, rows.node, rows.coefficient, masses);
   }
 
 

@@ -1,7 +1,9 @@
 // Model<dim>::write_output: the VTU files of one time level.
 #include <spall/model/model.h>
+#include <spall/output/atomic_file.h>
 #include <spall/output/vtu_writer.h>
 
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 
@@ -80,6 +82,19 @@ namespace Spall
           state[s][i] = sub.material_state()[i * n_state + s];
         fields.push_back({names[s], 1, state[s].data()});
       }
+    std::vector<double> cracked, released;
+    if (fracture)
+      {
+        cracked.resize(n);
+        released.resize(n);
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            cracked[i]  = fracture->is_cracked(i);
+            released[i] = sub.is_released(i);
+          }
+        fields.push_back({"cracked", 1, cracked.data()});
+        fields.push_back({"released", 1, released.data()});
+      }
     std::ostringstream name;
     name << "particles-" << std::setw(5) << std::setfill('0') << number
          << ".vtu";
@@ -88,17 +103,122 @@ namespace Spall
                                   fields);
     // Part 1 beside an FE part 0, part 0 alone.
     files.emplace_back(name.str(), fe_domain ? 1 : 0);
+    if (fracture)
+      files.emplace_back(write_cracks(directory, number), fe_domain ? 2 : 1);
     return files;
   }
 
 
 
-#define INSTANTIATE(dim)                                     \
-  template std::vector<std::pair<std::string, unsigned int>> \
-  Model<dim>::write_output(const std::string &,              \
-                           const unsigned int,               \
-                           const bool,                       \
-                           const bool);
+  template <int dim>
+  void
+  Model<dim>::write_crack_table(const std::string &filename) const
+  {
+    Output::write_atomically(filename, [&](std::ostream &out) {
+      out << "time,particle";
+      for (const char *q : {"x", "n"})
+        for (unsigned int d = 0; d < dim; ++d)
+          out << ',' << q << char('x' + d);
+      out << ",radius\n" << std::setprecision(10);
+      for (const auto &crack : fracture->cracks())
+        {
+          out << crack.time << ',' << crack.particle;
+          for (unsigned int d = 0; d < dim; ++d)
+            out << ',' << crack.centre[d];
+          for (unsigned int d = 0; d < dim; ++d)
+            out << ',' << crack.normal[d];
+          out << ',' << crack.radius << '\n';
+        }
+    });
+  }
+
+
+
+  template <int dim>
+  std::string
+  Model<dim>::write_cracks(const std::string &directory,
+                           const unsigned int number) const
+  {
+    // Each crack in the current configuration: its particle's current
+    // position plus F times the crack's reference extent (a segment in 2D,
+    // an octagon in its plane in 3D); cell data: when it formed, and its
+    // current unit normal (F^{-T} n).
+    const auto                            &sub   = *particle_domain;
+    const auto                            &x_now = sub.current_positions();
+    std::vector<std::array<double, 3>>     points;
+    std::vector<std::vector<unsigned int>> cells;
+    std::vector<double>                    formed, normal;
+    for (const auto &crack : fracture->cracks())
+      {
+        const Material::Tensor2 &F = sub.deformation_gradient()[crack.particle];
+        std::vector<dealii::Tensor<1, dim>> extent;
+        if (dim == 2)
+          {
+            dealii::Tensor<1, dim> t;
+            t[0]   = -crack.normal[1];
+            t[1]   = crack.normal[0];
+            extent = {crack.radius * t, -crack.radius * t};
+          }
+        else
+          {
+            // Two unit vectors in the crack's plane.
+            dealii::Tensor<1, dim> a;
+            a[std::abs(crack.normal[0]) < 0.9 ? 0 : 1] = 1;
+            a -= (a * crack.normal) * crack.normal;
+            a /= a.norm();
+            dealii::Tensor<1, dim> b;
+            b[0] = crack.normal[1] * a[2] - crack.normal[2] * a[1];
+            b[1] = crack.normal[2] * a[0] - crack.normal[0] * a[2];
+            b[2] = crack.normal[0] * a[1] - crack.normal[1] * a[0];
+            for (unsigned int k = 0; k < 8; ++k)
+              extent.push_back(crack.radius * (std::cos(k * M_PI / 4) * a +
+                                               std::sin(k * M_PI / 4) * b));
+          }
+        std::vector<unsigned int> cell;
+        for (const auto &e : extent)
+          {
+            std::array<double, 3> p = x_now[crack.particle];
+            for (unsigned int r = 0; r < dim; ++r)
+              for (unsigned int c = 0; c < dim; ++c)
+                p[r] += F[r][c] * e[c];
+            cell.push_back(points.size());
+            points.push_back(p);
+          }
+        cells.push_back(cell);
+        formed.push_back(crack.time);
+        const Material::Tensor2 G    = dealii::transpose(dealii::invert(F));
+        std::array<double, 3>   m    = {{0, 0, 0}};
+        double                  norm = 0;
+        for (unsigned int r = 0; r < dim; ++r)
+          {
+            for (unsigned int c = 0; c < dim; ++c)
+              m[r] += G[r][c] * crack.normal[c];
+            norm += m[r] * m[r];
+          }
+        for (unsigned int r = 0; r < 3; ++r)
+          normal.push_back(norm > 0 ? m[r] / std::sqrt(norm) : 0.0);
+      }
+    std::ostringstream name;
+    name << "cracks-" << std::setw(5) << std::setfill('0') << number << ".vtu";
+    Output::write_polygons_vtu(directory + "/" + name.str(),
+                               points,
+                               cells,
+                               {{"time formed", 1, formed.data()},
+                                {"normal", 3, normal.data()}});
+    return name.str();
+  }
+
+
+
+#define INSTANTIATE(dim)                                                         \
+  template std::vector<std::pair<std::string, unsigned int>>                     \
+                       Model<dim>::write_output(const std::string &,             \
+                           const unsigned int,              \
+                           const bool,                      \
+                           const bool);                     \
+  template void        Model<dim>::write_crack_table(const std::string &) const; \
+  template std::string Model<dim>::write_cracks(const std::string &,             \
+                                                const unsigned int) const;
   SPALL_INSTANTIATE(INSTANTIATE)
 #undef INSTANTIATE
 } // namespace Spall

@@ -206,6 +206,44 @@ namespace Spall
                                           field.name + "> has no values.");
           }
       }
+      /** The fields as data arrays of @p n tuples (point or cell data). */
+      void
+      write_fields(std::ostream                  &out,
+                   const std::vector<PointField> &fields,
+                   const std::size_t              n_points)
+      {
+        for (const PointField &field : fields)
+          {
+            const unsigned int nc = field.n_components;
+            if (nc == 6)
+              {
+                // deal.II's unrolled order xx, yy, zz, xy, xz, yz into the
+                // row-major full tensor.
+                static const unsigned int full_to_unrolled[9] = {
+                  0, 3, 4, 3, 1, 5, 4, 5, 2};
+                write_data_array<double>(
+                  out,
+                  "Float64",
+                  field.name,
+                  9,
+                  n_points,
+                  [&](std::size_t i, double *t) {
+                    for (unsigned int c = 0; c < 9; ++c)
+                      t[c] = field.values[6 * i + full_to_unrolled[c]];
+                  });
+              }
+            else
+              write_data_array<double>(out,
+                                       "Float64",
+                                       field.name,
+                                       nc,
+                                       n_points,
+                                       [&](std::size_t i, double *t) {
+                                         for (unsigned int c = 0; c < nc; ++c)
+                                           t[c] = field.values[nc * i + c];
+                                       });
+          }
+      }
     } // namespace
 
 
@@ -264,39 +302,92 @@ namespace Spall
         out << "      </Cells>\n";
 
         out << "      <PointData>\n";
-        for (const PointField &field : fields)
-          {
-            const unsigned int nc = field.n_components;
-            if (nc == 6)
-              {
-                // deal.II's unrolled order xx, yy, zz, xy, xz, yz into the
-                // row-major full tensor.
-                static const unsigned int full_to_unrolled[9] = {
-                  0, 3, 4, 3, 1, 5, 4, 5, 2};
-                write_data_array<double>(
-                  out,
-                  "Float64",
-                  field.name,
-                  9,
-                  n_points,
-                  [&](std::size_t i, double *t) {
-                    for (unsigned int c = 0; c < 9; ++c)
-                      t[c] = field.values[6 * i + full_to_unrolled[c]];
-                  });
-              }
-            else
-              write_data_array<double>(out,
-                                       "Float64",
-                                       field.name,
-                                       nc,
-                                       n_points,
-                                       [&](std::size_t i, double *t) {
-                                         for (unsigned int c = 0; c < nc; ++c)
-                                           t[c] = field.values[nc * i + c];
-                                       });
-          }
+        write_fields(out, fields, n_points);
         out << "      </PointData>\n";
 
+        out << "    </Piece>\n"
+            << "  </UnstructuredGrid>\n"
+            << "</VTKFile>\n";
+      });
+    }
+
+
+
+    void
+    write_polygons_vtu(const std::string                            &filename,
+                       const std::vector<std::array<double, 3>>     &points,
+                       const std::vector<std::vector<unsigned int>> &cells,
+                       const std::vector<PointField> &cell_fields)
+    {
+      const std::size_t n_cells = cells.size();
+      check_fields(cell_fields, n_cells);
+      std::vector<std::int64_t> offsets(n_cells);
+      std::size_t               n_entries = 0;
+      for (std::size_t c = 0; c < n_cells; ++c)
+        {
+          if (cells[c].size() < 2)
+            throw std::invalid_argument(
+              "write_polygons_vtu: a cell has fewer than 2 vertices.");
+          for (const unsigned int v : cells[c])
+            if (v >= points.size())
+              throw std::invalid_argument(
+                "write_polygons_vtu: a cell refers to a missing point.");
+          n_entries += cells[c].size();
+          offsets[c] = n_entries;
+        }
+      write_atomically(filename, [&](std::ostream &out) {
+        out << "<?xml version=\"1.0\"?>\n"
+            << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
+            << "byte_order=\"" << host_byte_order()
+            << "\" header_type=\"UInt64\">\n"
+            << "  <UnstructuredGrid>\n"
+            << "    <Piece NumberOfPoints=\"" << points.size()
+            << "\" NumberOfCells=\"" << n_cells << "\">\n";
+        out << "      <Points>\n";
+        write_data_array<double>(out,
+                                 "Float64",
+                                 "Points",
+                                 3,
+                                 points.size(),
+                                 [&](std::size_t i, double *p) {
+                                   for (unsigned int d = 0; d < 3; ++d)
+                                     p[d] = points[i][d];
+                                 });
+        out << "      </Points>\n";
+        out << "      <Cells>\n";
+        std::vector<std::int64_t> connectivity;
+        connectivity.reserve(n_entries);
+        for (const auto &cell : cells)
+          connectivity.insert(connectivity.end(), cell.begin(), cell.end());
+        write_data_array<std::int64_t>(out,
+                                       "Int64",
+                                       "connectivity",
+                                       1,
+                                       n_entries,
+                                       [&](std::size_t i, std::int64_t *c) {
+                                         *c = connectivity[i];
+                                       });
+        write_data_array<std::int64_t>(out,
+                                       "Int64",
+                                       "offsets",
+                                       1,
+                                       n_cells,
+                                       [&](std::size_t i, std::int64_t *c) {
+                                         *c = offsets[i];
+                                       });
+        // VTK_LINE for two vertices, VTK_POLYGON otherwise.
+        write_data_array<std::uint8_t>(out,
+                                       "UInt8",
+                                       "types",
+                                       1,
+                                       n_cells,
+                                       [&](std::size_t i, std::uint8_t *c) {
+                                         *c = cells[i].size() == 2 ? 3 : 7;
+                                       });
+        out << "      </Cells>\n";
+        out << "      <CellData>\n";
+        write_fields(out, cell_fields, n_cells);
+        out << "      </CellData>\n";
         out << "    </Piece>\n"
             << "  </UnstructuredGrid>\n"
             << "</VTKFile>\n";

@@ -58,6 +58,11 @@ namespace Spall
     // the others would claim that they dissipate nothing.
     if (material->dissipated_energy_index() >= 0)
       columns.push_back({"dissipated_energy", "J", false});
+    if (model->cracking())
+      columns.insert(columns.end(),
+                     {{"n_cracks", "-", true},
+                      {"n_released", "-", true},
+                      {"released_kinetic_energy", "J", false}});
     if (const auto *contact = model->projectile_contact())
       {
         columns.insert(columns.end(),
@@ -192,6 +197,11 @@ namespace Spall
         n, [&](const unsigned int i) { return m[i] * v[i][d]; }, communicator));
     if (material->dissipated_energy_index() >= 0)
       row.push_back(model->dissipated_energy());
+    if (const auto *fracture = model->cracking())
+      row.insert(row.end(),
+                 {double(fracture->cracks().size()),
+                  double(fracture->n_released()),
+                  model->released_kinetic_energy()});
     if (contact)
       {
         const unsigned int i = contact->node();
@@ -220,6 +230,9 @@ namespace Spall
   void
   Simulation<dim>::write_output(const double time)
   {
+    // The crack table is small and the tests read it: always written.
+    if (model->cracking() && root)
+      model->write_crack_table(directory + "/cracks.csv");
     if (!output_parameters.write_particles && !output_parameters.write_fe_mesh)
       return;
     dealii::TimerOutput::Scope scope(timer, "output");
@@ -282,6 +295,14 @@ namespace Spall
     summary.set("damping_work", e.damping_work);
     if (material->dissipated_energy_index() >= 0)
       summary.set("dissipated_energy", model->dissipated_energy());
+    if (const auto *fracture = model->cracking())
+      {
+        Output::JsonObject cracks;
+        cracks.set("n_cracks", fracture->cracks().size());
+        cracks.set("n_released", fracture->n_released());
+        cracks.set("released_kinetic_energy", model->released_kinetic_energy());
+        summary.set("fracture", cracks);
+      }
     if (contact)
       {
         const auto        &p = contact->projectile();

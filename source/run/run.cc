@@ -37,16 +37,6 @@ namespace Spall
   {
     dealii::ParameterHandler &prm = scene.prm;
     effects.parse_parameters(prm);
-    for (const char *name : {EffectName::cracking})
-      if (effects.is_on(name))
-        {
-          std::string entry = name;
-          entry[0]          = std::toupper(entry[0]);
-          throw InputError("Effects/" + entry,
-                           std::string("the effect '") + name +
-                             "' is not available yet in this version of "
-                             "Spall (no crack model); set it to false");
-        }
     time_parameters.parse_parameters(prm);
     if (effects.contact && time_parameters.mass_damping > 0)
       throw InputError("Time/Mass damping",

@@ -6,6 +6,7 @@
 #include <spall/coupling/conversion.h>
 #include <spall/efg/particle_generator.h>
 #include <spall/efg/subdomain.h>
+#include <spall/fracture/cracking_particles.h>
 #include <spall/material/interface.h>
 #include <spall/output/output_parameters.h>
 #include <spall/scene/scene.h>
@@ -460,6 +461,7 @@ namespace Spall
     EFG::Parameters::declare_parameters(prm);
     Coupling::Parameters::declare_parameters(prm);
     Contact::ProjectileParameters::declare_parameters(prm);
+    Fracture::Parameters::declare_parameters(prm);
     Material::declare_parameters(prm);
     Effects::declare_parameters(prm);
     Constraints::BoundaryConditionParameters::declare_parameters(prm);

@@ -128,9 +128,10 @@ namespace Spall
     {
       final_level = time.at_end();
       // The stable step scales with the inverse of the largest wave speed:
-      // every 100 steps it is checked against the one at the start and the
-      // step shrinks (never grows) with it.
-      if (time.step > 0 && time.step % 100 == 0 &&
+      // every 10 steps (an impact stiffens the
+      // crushed material within tens of steps) it is checked against the one at
+      // the start and the step shrinks (never grows) with it.
+      if (time.step > 0 && time.step % 10 == 0 &&
           parameters.fixed_time_step == 0)
         {
           const double c_now = model.max_wave_speed();

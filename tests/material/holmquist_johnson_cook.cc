@@ -1145,23 +1145,14 @@ TEST(HolmquistJohnsonCook, ParametersAreCheckedAndNamed)
 
 
 // The model claims exactly the effects it simulates: damage, rate effect and
-// pressure function are accepted, cracking is refused by the registry, and
-// the rate term without damage (which has no strength to scale) is refused.
+// pressure function (cracking is the particles', not the model's), and the
+// rate term without damage (which has no strength to scale) is refused.
 TEST(HolmquistJohnsonCook, EffectsAreExactlyTheSupportedOnes)
 {
   const auto model = make_model("hanchak 48 MPa", {true, true, true});
   EXPECT_EQ(
     model->supported_effects(),
     (std::vector<std::string>{"damage", "rate effect", "pressure function"}));
-  const auto [cracking, cracking_entry] = input_error([] {
-    create("subsection Effects\n  set Cracking = true\nend\n"
-           "subsection Material\n  set Model name = holmquist johnson cook\n"
-           "end\n");
-  });
-  EXPECT_EQ(cracking_entry, "Effects/Cracking");
-  EXPECT_TRUE(contains(cracking, "'holmquist johnson cook' cannot simulate"))
-    << cracking;
-
   const auto [rate, rate_entry] = input_error([] {
     create("subsection Effects\n  set Rate effect = true\nend\n"
            "subsection Material\n  set Model name = holmquist johnson cook\n"

@@ -281,7 +281,7 @@ spall_bad_scene(material_point_zero_amplitude 4
   material-point)
 spall_bad_scene(material_point_contact 3
   [=[: Effects/Contact: ]=]
-  [=[Effects/Contact = true has no meaning for a single material point. only the material effects \(damage, rate effect, pressure function, cracking\) are used$]=]
+  [=[Effects/Contact = true has no meaning for a single material point. only the material effects \(damage, rate effect, pressure function\) are used$]=]
   material-point)
 spall_bad_scene(material_point_single_sweep_rate 4
   [=[: Material point/Strain rates: ]=]

@@ -107,7 +107,7 @@ namespace Spall
     /**
      * Names of the effects that are simulated by the material model, which
      * must therefore list them in its supported_effects(): damage, rate
-     * effect, pressure function, cracking.
+     * effect, pressure function.
      */
     static const std::vector<std::string> &material_effect_names();
 

@@ -40,6 +40,18 @@ namespace Spall
         return position.size();
       }
 
+      /**
+       * Replace the rows and masses of the points @p which (ascending):
+       * point which[k] gets the nodes and coefficients [start[k],
+       * start[k+1]) of @p nodes and @p coefficients and the mass
+       * masses[k] (0: the point takes no part in the contact any more).
+       */
+      void replace(const std::vector<unsigned int> &which,
+                   const std::vector<unsigned int> &start,
+                   const std::vector<index_type>   &nodes,
+                   const std::vector<double>       &coefficients,
+                   const std::vector<double>       &masses);
+
       /** Add a point. */
       void add(const dealii::Point<dim>      &x,
                const double                   m,
@@ -146,20 +158,23 @@ namespace Spall
       {
         return friction_work;
       }
-      /** Points searched in the last call (those near the projectile). */
-      unsigned int
-      n_candidates() const
+      /**
+       * The target points after fracture has changed the shape functions
+       * of some of them (TargetPoints::replace()).
+       */
+      TargetPoints<dim> &
+      target_for_update()
       {
-        return candidates;
+        return points;
       }
 
     private:
-      const Projectile<dim>   body;
-      const double            factor;
-      const double            mu;
-      const TargetPoints<dim> points;
-      const index_type        projectile_node;
-      const double            margin;
+      const Projectile<dim> body;
+      const double          factor;
+      const double          mu;
+      TargetPoints<dim>     points;
+      const index_type      projectile_node;
+      const double          margin;
 
       /** Contact force of the last call on each node (only the nodes in
        * touched are non-zero). */
@@ -170,8 +185,9 @@ namespace Spall
       unsigned int           n_in_contact = 0;
       dealii::Tensor<1, dim> resultant;
       double                 absorbed = 0, friction_work = 0;
-      unsigned int           candidates = 0;
-      bool                   started    = false;
+      bool                   started = false;
+      /** The largest step so far, for the penalty. Units: s. */
+      double dt_penalty = 0;
     };
   } // namespace Contact
 } // namespace Spall

@@ -12,6 +12,9 @@
 #include <spall/material/interface.h>
 
 #include <array>
+#include <functional>
+#include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -110,6 +113,104 @@ namespace Spall
                 const Idealization         idealization,
                 const Material::Interface &material,
                 ParticleCloud<dim>       &&cloud);
+
+      ~Subdomain();
+
+      /**
+       * Whether node @p J is seen from the point @p x (both in the
+       * reference configuration): false when a crack lies between them
+       * (the visibility criterion of the cracking particles method).
+       */
+      using Visibility =
+        std::function<bool(const index_type J, const dealii::Point<dim> &x)>;
+
+      /**
+       * Call before setup() to allow the local rebuilds of fracture
+       * (rebuild_rows(), release()): the neighbour search and the cells'
+       * face points are kept for the whole run (about 300 bytes per
+       * particle in 3D), and compute_forces() checks every deformation
+       * gradient against the limits (set_deformation_limits()) before the
+       * material sees it. Without it, none of this costs anything.
+       */
+      void enable_fracture();
+
+      /**
+       * The deformation a particle may reach before it is flagged
+       * (over_limit()): volume ratio det F in [@p min_volume_ratio,
+       * @p max_volume_ratio] and largest principal Green-Lagrange strain at
+       * most @p max_principal_strain. A flagged particle keeps its last
+       * stress state for the step but contributes no stress, so that an
+       * inverted or wildly stretched point never reaches the material.
+       */
+      void set_deformation_limits(const double min_volume_ratio,
+                                  const double max_volume_ratio,
+                                  const double max_principal_strain);
+
+      /**
+       * Particles whose deformation left the limits in the last
+       * compute_forces() (not probing), in ascending order; cleared by the
+       * next call.
+       */
+      const std::vector<unsigned int> &
+      over_limit() const
+      {
+        return flagged;
+      }
+
+      /**
+       * Release particles from the continuum: each becomes a free mass point
+       * (a fragment) that no other particle's shape functions see and
+       * whose own displacement is its nodal value; it carries no stress and
+       * keeps its momentum. Returns the particles whose rows must then be
+       * rebuilt (rebuild_rows()): every particle whose row contains one of
+       * them.
+       */
+      std::vector<unsigned int>
+      release(const std::vector<unsigned int> &particles);
+
+      /** Whether particle @p i has been released. */
+      bool
+      is_released(const unsigned int i) const
+      {
+        return !released.empty() && released[i];
+      }
+
+      /** Number of released particles. */
+      unsigned int n_released() const;
+
+      /**
+       * Recompute the shape functions of the rows of @p particles (their
+       * SCNI gradients and values) with the nodes that are neither released
+       * nor hidden by @p visible, in place and on all threads: the rows'
+       * patterns do not change, lost nodes get zero coefficients. Where the
+       * visible nodes are too few for the linear basis, Shepard functions of
+       * the visible nodes are used, and where none is left the particle's
+       * own node, so that the partition of unity (and hence the gradient of
+       * a rigid motion, zero) holds at every point.
+       */
+      void rebuild_rows(const std::vector<unsigned int> &particles,
+                        const Visibility                &visible);
+
+      /**
+       * The particles within @p radius (units: m) of @p x in the reference
+       * configuration. Needs enable_fracture().
+       */
+      std::vector<unsigned int> particles_within(const dealii::Point<dim> &x,
+                                                 const double radius) const;
+
+      /** Largest support radius. Units: m. */
+      double max_support_radius() const;
+
+      /**
+       * Shape function values at the points @p x, as shape_values_at(), but
+       * with the nodes that @p visible hides and the released ones left
+       * out, with the fallbacks of rebuild_rows(); @p owner[r] is the
+       * particle of point r (its own node is the last fallback; a released
+       * owner gives the row {owner: 1}). Needs enable_fracture().
+       */
+      CSRRows<double> shape_values_at(const std::vector<dealii::Point<dim>> &x,
+                                      const std::vector<unsigned int> &owner,
+                                      const Visibility &visible) const;
 
       /**
        * Neighbour search, MLS shape functions at the particles and on the
@@ -333,6 +434,24 @@ namespace Spall
 
       /** @} */
 
+      /**
+       * Shape functions at @p x of the covering nodes that are visible and
+       * not released, into @p nodes and @p values, with the fallbacks of
+       * rebuild_rows() (@p own: the particle whose point x is).
+       */
+      void visible_shape_values(const dealii::Point<dim>     &x,
+                                const unsigned int            own,
+                                const Visibility             &visible,
+                                const MLSShapeFunctions<dim> &mls,
+                                std::vector<index_type>      &nodes,
+                                std::vector<double>          &values) const;
+
+      /** Recompute row @p i (rebuild_rows()). */
+      void rebuild_row(const unsigned int            i,
+                       const Visibility             &visible,
+                       const MLSShapeFunctions<dim> &mls,
+                       RowScratch                   &scratch);
+
       /** sum_J N_J(X_I) nodal_J at each particle I. */
       Vector values_at_particles(const Vector &nodal) const;
 
@@ -343,7 +462,11 @@ namespace Spall
                          const bool                    probe,
                          const dealii::Tensor<1, dim> *u,
                          dealii::Tensor<1, dim>       *force,
-                         double                       &stabilization_energy);
+                         double                       &stabilization_energy,
+                         std::vector<unsigned int>    *flags);
+
+      /** Whether @p F is within the deformation limits. */
+      bool within_limits(const Material::Tensor2 &F) const;
 
       const Parameters           parameters;
       const Idealization         idealization;
@@ -368,6 +491,22 @@ namespace Spall
       std::vector<Material::Tensor2> P;
       std::vector<double>            state;
       unsigned int                   n_state;
+
+      /** Kept for fracture (enable_fracture()), else nullptr. */
+      std::unique_ptr<NeighborSearch<dim>> search;
+      /** Whether fracture is enabled. */
+      bool fracture_enabled = false;
+      /** Deformation limits (set_deformation_limits()). */
+      double min_volume_ratio     = 0;
+      double max_volume_ratio     = std::numeric_limits<double>::infinity();
+      double max_principal_strain = std::numeric_limits<double>::infinity();
+      /** With fracture: the nodal displacements of the last force call. */
+      Vector previous_displacement;
+      /** Released particles (empty until the first release). */
+      std::vector<unsigned char> released;
+      /** Per-block particles over the limits in the last force call. */
+      std::vector<std::vector<unsigned int>> block_flagged;
+      std::vector<unsigned int>              flagged;
 
       /** Per-block force buffers (deterministic for a fixed block count). */
       std::vector<Vector> block_force;

@@ -17,6 +17,7 @@
 #include <spall/efg/particle_generator.h>
 #include <spall/efg/subdomain.h>
 #include <spall/fe/subdomain.h>
+#include <spall/fracture/cracking_particles.h>
 #include <spall/material/interface.h>
 
 #include <memory>
@@ -62,6 +63,10 @@ namespace Spall
     bool contact = false;
     /** The projectile, read with Effects/Contact = true. */
     Contact::ProjectileParameters projectile;
+    /** Whether particles crack (Effects/Cracking). */
+    bool cracking = false;
+    /** Subsection "Fracture", read with Effects/Cracking = true. */
+    Fracture::Parameters fracture;
     /** Directory of the scene file, for relative mesh paths. */
     std::string scene_directory;
 
@@ -204,6 +209,13 @@ namespace Spall
                  const bool         fe_mesh,
                  const bool         particles);
 
+    /**
+     * The cracks so far as a CSV table @p filename (written atomically):
+     * time formed, particle, reference centre, reference unit normal and
+     * radius of each.
+     */
+    void write_crack_table(const std::string &filename) const;
+
     /** The particles, or nullptr (Discretization = fe). */
     const EFG::Subdomain<dim> *
     efg() const
@@ -215,6 +227,19 @@ namespace Spall
     fe() const
     {
       return fe_domain.get();
+    }
+
+    /**
+     * Kinetic energy of the released particles (fragments, eroded
+     * material): part of the kinetic energy, shown on its own. Units: J.
+     */
+    double released_kinetic_energy() const;
+
+    /** The cracks of the particles, or nullptr (no Effects/Cracking). */
+    const Fracture::CrackingParticles<dim> *
+    cracking() const
+    {
+      return fracture.get();
     }
 
     /** The projectile's contact with the body, or nullptr (no contact). */
@@ -257,6 +282,14 @@ namespace Spall
     void create_constraints();
     /** The particle slices of u and v into the EFG subdomain. */
     void copy_particle_slices();
+    /** cracks-NNNNN.vtu in @p directory; returns its name. */
+    std::string write_cracks(const std::string &directory,
+                             const unsigned int number) const;
+    /**
+     * After a force call: fracture's releases and cracks, and the contact
+     * points of the particles whose shape functions changed.
+     */
+    void update_fracture();
 
     const ModelParameters      parameters;
     const Material::Interface &material;
@@ -267,8 +300,17 @@ namespace Spall
     std::unique_ptr<Coupling::Conversion<dim>> conversion;
     std::vector<std::unique_ptr<Constraints::BoundarySource<dim>>> sources;
     std::unique_ptr<Constraints::BoundaryConditions<dim>>          conditions;
-    Constraints::VelocityConstraints<dim>         velocity_constraints;
-    std::unique_ptr<Contact::PenaltyContact<dim>> contact;
+    Constraints::VelocityConstraints<dim>             velocity_constraints;
+    std::unique_ptr<Contact::PenaltyContact<dim>>     contact;
+    std::unique_ptr<Fracture::CrackingParticles<dim>> fracture;
+    /**
+     * With fracture and contact: the contact points of each particle
+     * (CSR over the particles) and their reference positions.
+     */
+    std::vector<unsigned int> contact_point_start;
+    std::vector<unsigned int> contact_point;
+    /** Time of the last force call (for the crack records). Units: s. */
+    double time = 0;
     /** The projectile's velocity, for a prescribed path. */
     std::unique_ptr<dealii::Function<dim>> projectile_path;
 

@@ -72,6 +72,21 @@ namespace Spall
                                const std::vector<std::array<double, 3>> &points,
                                const std::vector<PointField> &fields);
 
+
+
+    /**
+     * Write line segments (cells of two vertices) and planar polygons
+     * (three or more, in order around the polygon) to the VTK XML file
+     * @p filename, atomically as write_point_cloud_vtu(), with one value
+     * tuple per cell in each of @p cell_fields (cell data). Used for the
+     * cracks. @throws std::invalid_argument for a cell of fewer than two
+     * vertices or one that refers to a missing point, or a malformed field.
+     */
+    void write_polygons_vtu(const std::string                        &filename,
+                            const std::vector<std::array<double, 3>> &points,
+                            const std::vector<std::vector<unsigned int>> &cells,
+                            const std::vector<PointField> &cell_fields);
+
     /**
      * The record of a time series for ParaView: a .pvd "Collection" file with
      * one `<DataSet timestep="..." group="" part="..." file="..."/>` per

@@ -1,0 +1,320 @@
+// EFG::Subdomain<dim>: the local rebuilds of fracture (released particles,
+// rows cut by cracks). doc/theory.md §14.
+#include <deal.II/base/symmetric_tensor.h>
+
+#include <spall/efg/mls.h>
+#include <spall/efg/neighbor_search.h>
+#include <spall/efg/subdomain.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace Spall
+{
+  namespace EFG
+  {
+    namespace
+    {
+      /**
+       * Smallest reciprocal condition number accepted for the MLS moment
+       * matrix of a point whose neighbourhood a crack has cut: below it the
+       * shape functions of the few nodes left are too oscillatory to trust
+       * (and would shrink the stable time step), and Shepard functions are
+       * used instead. An intact lattice neighbourhood gives 1e-2 to 1e-1.
+       */
+      constexpr double min_rebuilt_reciprocal_condition_number = 1e-4;
+    } // namespace
+
+
+
+    template <int dim>
+    bool
+    Subdomain<dim>::within_limits(const Material::Tensor2 &F) const
+    {
+      const double J = dealii::determinant(F);
+      if (!(J >= min_volume_ratio && J <= max_volume_ratio))
+        return false;
+      if (!std::isfinite(max_principal_strain))
+        return true;
+      // The largest eigenvalue of C = F^T F is at most its trace: the exact
+      // eigenvalues only where the cheap bound does not decide.
+      dealii::SymmetricTensor<2, 3> C;
+      for (unsigned int a = 0; a < 3; ++a)
+        for (unsigned int b = a; b < 3; ++b)
+          {
+            double c = 0;
+            for (unsigned int k = 0; k < 3; ++k)
+              c += F[k][a] * F[k][b];
+            C[a][b] = c;
+          }
+      if (0.5 * (dealii::trace(C) - 1) <= max_principal_strain)
+        return true;
+      const auto lambda = dealii::eigenvalues(C);
+      return 0.5 * (lambda[0] - 1) <= max_principal_strain;
+    }
+
+
+
+    template <int dim>
+    std::vector<unsigned int>
+    Subdomain<dim>::release(const std::vector<unsigned int> &particles)
+    {
+      Assert(fracture_enabled, dealii::ExcMessage("enable_fracture() first"));
+      const unsigned int n = n_particles();
+      if (released.empty())
+        released.assign(n, 0);
+      double largest_spacing = 0;
+      for (unsigned int i = 0; i < n; ++i)
+        largest_spacing = std::max(largest_spacing, cloud.spacing[i]);
+
+      std::vector<unsigned int> rows;
+      for (const unsigned int J : particles)
+        {
+          if (released[J])
+            continue;
+          released[J] = 1;
+          F[J]        = Material::Tensor2();
+          for (unsigned int d = 0; d < 3; ++d)
+            F[J][d][d] = 1;
+          P[J] = Material::Tensor2();
+          // Every row that holds J: the rows of the particles whose cell
+          // points J's support covers.
+          for (const unsigned int i :
+               particles_within(cloud.position[J],
+                                support_radius[J] + largest_spacing))
+            {
+              const auto begin = gradient.node.begin() + gradient.start[i];
+              const auto end   = gradient.node.begin() + gradient.start[i + 1];
+              if (std::binary_search(begin, end, index_type(J)))
+                rows.push_back(i);
+            }
+        }
+      std::sort(rows.begin(), rows.end());
+      rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+      return rows;
+    }
+
+
+
+    template <int dim>
+    unsigned int
+    Subdomain<dim>::n_released() const
+    {
+      return std::count(released.begin(), released.end(), 1);
+    }
+
+
+
+    template <int dim>
+    std::vector<unsigned int>
+    Subdomain<dim>::particles_within(const dealii::Point<dim> &x,
+                                     const double              radius) const
+    {
+      Assert(search, dealii::ExcMessage("enable_fracture() before setup()"));
+      std::vector<index_type> found;
+      search->find_within(x, radius, found);
+      return std::vector<unsigned int>(found.begin(), found.end());
+    }
+
+
+
+    template <int dim>
+    double
+    Subdomain<dim>::max_support_radius() const
+    {
+      return support_radius.empty() ? 0.0
+                                    : *std::max_element(support_radius.begin(),
+                                                        support_radius.end());
+    }
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::visible_shape_values(const dealii::Point<dim>     &x,
+                                         const unsigned int            own,
+                                         const Visibility             &visible,
+                                         const MLSShapeFunctions<dim> &mls,
+                                         std::vector<index_type>      &nodes,
+                                         std::vector<double> &values) const
+    {
+      search->find_covering_nodes(x, nodes);
+      nodes.erase(std::remove_if(nodes.begin(),
+                                 nodes.end(),
+                                 [&](const index_type J) {
+                                   return is_released(J) || !visible(J, x);
+                                 }),
+                  nodes.end());
+      if (!nodes.empty())
+        {
+          try
+            {
+              if (mls.compute(x,
+                              nodes,
+                              cloud.position,
+                              support_radius,
+                              values,
+                              nullptr) >=
+                  min_rebuilt_reciprocal_condition_number)
+                return;
+            }
+          catch (const SingularMomentMatrix &)
+            {}
+          // Shepard functions of the visible nodes: a partition of unity
+          // without linear reproduction.
+          values.resize(nodes.size());
+          double sum = 0;
+          for (unsigned int k = 0; k < nodes.size(); ++k)
+            {
+              double dw;
+              mls.get_kernel().evaluate(x.distance(cloud.position[nodes[k]]) /
+                                          support_radius[nodes[k]],
+                                        values[k],
+                                        dw);
+              sum += values[k];
+            }
+          if (sum > 0)
+            {
+              for (double &v : values)
+                v /= sum;
+              return;
+            }
+        }
+      // Nothing visible covers the point: it moves with its own particle.
+      nodes.assign(1, own);
+      values.assign(1, 1.0);
+    }
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::rebuild_row(const unsigned int            i,
+                                const Visibility             &visible,
+                                const MLSShapeFunctions<dim> &mls,
+                                RowScratch                   &scratch)
+    {
+      const unsigned int s = gradient.start[i], e = gradient.start[i + 1];
+      std::fill(gradient.coefficient.begin() + s,
+                gradient.coefficient.begin() + e,
+                dealii::Tensor<1, dim>());
+      std::fill(value.begin() + s, value.begin() + e, 0.0);
+      auto slot = [&](const index_type J) {
+        const auto first = gradient.node.begin() + s;
+        const auto it = std::lower_bound(first, gradient.node.begin() + e, J);
+        Assert(it != gradient.node.begin() + e && *it == J,
+               dealii::ExcInternalError());
+        return s + (it - first);
+      };
+      if (is_released(i))
+        {
+          value[slot(i)] = 1;
+          return;
+        }
+      std::vector<index_type> &nodes       = scratch.neighbors;
+      std::vector<double>     &values      = scratch.values;
+      const double             inv_measure = 1.0 / cloud.cell_measure[i];
+      for (unsigned int q = cloud.face_start[i]; q < cloud.face_start[i + 1];
+           ++q)
+        {
+          visible_shape_values(
+            cloud.face_point[q], i, visible, mls, nodes, values);
+          const dealii::Tensor<1, dim> nw =
+            cloud.face_weighted_normal[q] * inv_measure;
+          for (unsigned int k = 0; k < nodes.size(); ++k)
+            gradient.coefficient[slot(nodes[k])] += values[k] * nw;
+        }
+      visible_shape_values(cloud.position[i], i, visible, mls, nodes, values);
+      for (unsigned int k = 0; k < nodes.size(); ++k)
+        value[slot(nodes[k])] += values[k];
+    }
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::rebuild_rows(const std::vector<unsigned int> &particles,
+                                 const Visibility                &visible)
+    {
+      Assert(search, dealii::ExcMessage("enable_fracture() before setup()"));
+      const MLSShapeFunctions<dim> mls(
+        Kernel{parameters.kernel, parameters.exponential_shape});
+      tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, particles.size(), 16),
+        [&](const tbb::blocked_range<std::size_t> &range) {
+          RowScratch scratch;
+          for (std::size_t r = range.begin(); r < range.end(); ++r)
+            rebuild_row(particles[r], visible, mls, scratch);
+        });
+    }
+
+
+
+    template <int dim>
+    CSRRows<double>
+    Subdomain<dim>::shape_values_at(const std::vector<dealii::Point<dim>> &x,
+                                    const std::vector<unsigned int> &owner,
+                                    const Visibility &visible) const
+    {
+      Assert(search, dealii::ExcMessage("enable_fracture() before setup()"));
+      AssertDimension(x.size(), owner.size());
+      const MLSShapeFunctions<dim> mls(
+        Kernel{parameters.kernel, parameters.exponential_shape});
+      CSRRows<double>         rows;
+      std::vector<index_type> nodes;
+      std::vector<double>     values;
+      for (std::size_t r = 0; r < x.size(); ++r)
+        {
+          if (is_released(owner[r]))
+            {
+              nodes.assign(1, owner[r]);
+              values.assign(1, 1.0);
+            }
+          else
+            visible_shape_values(x[r], owner[r], visible, mls, nodes, values);
+          rows.node.insert(rows.node.end(), nodes.begin(), nodes.end());
+          rows.coefficient.insert(rows.coefficient.end(),
+                                  values.begin(),
+                                  values.end());
+          rows.start.push_back(rows.node.size());
+        }
+      return rows;
+    }
+
+
+
+    // The members defined here (the class itself is instantiated in
+    // subdomain.cc, with the members defined there).
+#define INSTANTIATE(dim)                                                    \
+  template bool Subdomain<dim>::within_limits(const Material::Tensor2 &)    \
+    const;                                                                  \
+  template std::vector<unsigned int> Subdomain<dim>::release(               \
+    const std::vector<unsigned int> &);                                     \
+  template unsigned int              Subdomain<dim>::n_released() const;    \
+  template std::vector<unsigned int> Subdomain<dim>::particles_within(      \
+    const dealii::Point<dim> &, const double) const;                        \
+  template double Subdomain<dim>::max_support_radius() const;               \
+  template void   Subdomain<dim>::visible_shape_values(                     \
+    const dealii::Point<dim> &,                                           \
+    const unsigned int,                                                   \
+    const Visibility &,                                                   \
+    const MLSShapeFunctions<dim> &,                                       \
+    std::vector<index_type> &,                                            \
+    std::vector<double> &) const;                                         \
+  template void Subdomain<dim>::rebuild_row(const unsigned int,             \
+                                            const Visibility &,             \
+                                            const MLSShapeFunctions<dim> &, \
+                                            RowScratch &);                  \
+  template void Subdomain<dim>::rebuild_rows(                               \
+    const std::vector<unsigned int> &, const Visibility &);                 \
+  template CSRRows<double> Subdomain<dim>::shape_values_at(                 \
+    const std::vector<dealii::Point<dim>> &,                                \
+    const std::vector<unsigned int> &,                                      \
+    const Visibility &) const;
+    SPALL_INSTANTIATE(INSTANTIATE)
+#undef INSTANTIATE
+  } // namespace EFG
+} // namespace Spall

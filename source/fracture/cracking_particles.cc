@@ -1,0 +1,276 @@
+#include <deal.II/base/symmetric_tensor.h>
+
+#include <spall/base/input_error.h>
+#include <spall/fracture/cracking_particles.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace Spall
+{
+  namespace Fracture
+  {
+    void
+    Parameters::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Fracture");
+      prm.declare_entry(
+        "Critical damage",
+        "0.95",
+        dealii::Patterns::Double(0, 1),
+        "With Effects/Cracking: a particle whose damage (the material's "
+        "state variable 'damage', in [0, 1]) reaches this value cracks: a "
+        "crack through it, normal to its largest principal stretch, hides "
+        "the nodes on either side from the points on the other "
+        "(visibility criterion) and the shape functions around it are "
+        "rebuilt. Dimensionless, in (0, 1].");
+      prm.declare_entry(
+        "Crack radius",
+        "1",
+        dealii::Patterns::Double(0),
+        "Half-length (2D) or radius (3D) of the crack through a cracked "
+        "particle, in particle spacings. 1 reaches the centres of the "
+        "neighbours in the crack's plane, so that the cracks of adjacent "
+        "particles join into one surface without gaps. Dimensionless.");
+      prm.declare_entry(
+        "Minimum volume ratio",
+        "0.3",
+        dealii::Patterns::Double(0, 1),
+        "With Effects/Cracking: a particle whose volume ratio det F falls "
+        "below this value is released from the continuum (it becomes a "
+        "free mass point that keeps its momentum and no longer takes part "
+        "in its neighbours' approximation or in the contact), as explicit "
+        "FE codes erode elements: the Lagrangian kernel cannot follow the "
+        "material that the projectile crushes and pushes aside. "
+        "Dimensionless, in [0, 1).");
+      prm.declare_entry("Maximum volume ratio",
+                        "3",
+                        dealii::Patterns::Double(1),
+                        "A particle whose volume ratio det F exceeds this "
+                        "value is released (see Minimum volume ratio). "
+                        "Dimensionless, > 1.");
+      prm.declare_entry(
+        "Maximum principal strain",
+        "1",
+        dealii::Patterns::Double(0),
+        "A particle whose largest principal Green-Lagrange strain exceeds "
+        "this value is released (see Minimum volume ratio). "
+        "Dimensionless.");
+      prm.leave_subsection();
+    }
+
+
+
+    void
+    Parameters::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Fracture");
+      critical_damage      = prm.get_double("Critical damage");
+      crack_radius         = prm.get_double("Crack radius");
+      min_volume_ratio     = prm.get_double("Minimum volume ratio");
+      max_volume_ratio     = prm.get_double("Maximum volume ratio");
+      max_principal_strain = prm.get_double("Maximum principal strain");
+      prm.leave_subsection();
+      if (!(critical_damage > 0))
+        throw InputError("Fracture/Critical damage",
+                         "must be in (0, 1]: a particle with no damage "
+                         "would crack");
+      if (!(crack_radius > 0))
+        throw InputError("Fracture/Crack radius",
+                         "must be > 0 (in particle spacings)");
+      if (!(max_principal_strain > 0))
+        throw InputError("Fracture/Maximum principal strain", "must be > 0");
+    }
+
+
+
+    template <int dim>
+    CrackingParticles<dim>::CrackingParticles(const Parameters    &parameters,
+                                              EFG::Subdomain<dim> &particles,
+                                              const unsigned int   damage_index)
+      : parameters(parameters)
+      , particles(particles)
+      , damage_index(damage_index)
+      , cracked(particles.n_particles(), 0)
+    {
+      particles.set_deformation_limits(parameters.min_volume_ratio,
+                                       parameters.max_volume_ratio,
+                                       parameters.max_principal_strain);
+      const auto &spacing = particles.particles().spacing;
+      for (const double h : spacing)
+        largest_spacing = std::max(largest_spacing, h);
+      largest_radius = parameters.crack_radius * largest_spacing;
+      // A crack can hide a node from a point only if it crosses their
+      // segment, which is shorter than a support radius.
+      bin_edge = particles.max_support_radius() + largest_radius;
+    }
+
+
+
+    template <int dim>
+    std::uint64_t
+    CrackingParticles<dim>::key(const std::array<long, dim> &cell) const
+    {
+      std::uint64_t k = 0;
+      for (unsigned int d = 0; d < dim; ++d)
+        k = k * 0x9E3779B97F4A7C15ull +
+            static_cast<std::uint64_t>(cell[d] + (1l << 30));
+      return k;
+    }
+
+
+
+    template <int dim>
+    std::uint64_t
+    CrackingParticles<dim>::key(const dealii::Point<dim> &x) const
+    {
+      std::array<long, dim> cell;
+      for (unsigned int d = 0; d < dim; ++d)
+        cell[d] = static_cast<long>(std::floor(x[d] / bin_edge));
+      return key(cell);
+    }
+
+
+
+    template <int dim>
+    bool
+    CrackingParticles<dim>::visible(const index_type          J,
+                                    const dealii::Point<dim> &x) const
+    {
+      if (crack_list.empty())
+        return true;
+      const dealii::Point<dim> &XJ = particles.particles().position[J];
+      std::array<long, dim>     base;
+      for (unsigned int d = 0; d < dim; ++d)
+        base[d] = static_cast<long>(std::floor(x[d] / bin_edge));
+      const unsigned int n_cells = (dim == 2 ? 9 : 27);
+      for (unsigned int c = 0; c < n_cells; ++c)
+        {
+          std::array<long, dim> cell;
+          unsigned int          code = c;
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              cell[d] = base[d] + long(code % 3) - 1;
+              code /= 3;
+            }
+          const auto it = bins.find(key(cell));
+          if (it == bins.end())
+            continue;
+          for (const unsigned int k : it->second)
+            {
+              const Crack<dim> &crack = crack_list[k];
+              // Signed distances to the crack's plane; the cracked
+              // particle and the plane itself count as the positive side.
+              const double d_J = (crack.particle == J)
+                                   ? 0.0
+                                   : (XJ - crack.centre) * crack.normal;
+              const double d_x = (x - crack.centre) * crack.normal;
+              if ((d_J >= 0) == (d_x >= 0))
+                continue;
+              const double             t = d_J / (d_J - d_x);
+              const dealii::Point<dim> p = XJ + t * (x - XJ);
+              if ((p - crack.centre).norm_square() <=
+                  crack.radius * crack.radius)
+                return false;
+            }
+        }
+      return true;
+    }
+
+
+
+    template <int dim>
+    typename EFG::Subdomain<dim>::Visibility
+    CrackingParticles<dim>::visibility() const
+    {
+      return [this](const index_type J, const dealii::Point<dim> &x) {
+        return visible(J, x);
+      };
+    }
+
+
+
+    template <int dim>
+    dealii::Tensor<1, dim>
+    CrackingParticles<dim>::largest_stretch_direction(
+      const unsigned int i) const
+    {
+      const Material::Tensor2        &F = particles.deformation_gradient()[i];
+      dealii::SymmetricTensor<2, dim> C;
+      for (unsigned int a = 0; a < dim; ++a)
+        for (unsigned int b = a; b < dim; ++b)
+          {
+            double c = 0;
+            for (unsigned int k = 0; k < 3; ++k)
+              c += F[k][a] * F[k][b];
+            C[a][b] = c;
+          }
+      return dealii::eigenvectors(C)[0].second;
+    }
+
+
+
+    template <int dim>
+    void
+    CrackingParticles<dim>::add_crack(const unsigned int            i,
+                                      const dealii::Tensor<1, dim> &normal,
+                                      const double                  t)
+    {
+      AssertIndexRange(i, particles.n_particles());
+      AssertThrow(normal.norm() > 0, dealii::ExcMessage("zero crack normal"));
+      if (cracked[i])
+        return;
+      cracked[i] = 1;
+      Crack<dim> crack;
+      crack.centre = particles.particles().position[i];
+      crack.normal = normal / normal.norm();
+      crack.radius = parameters.crack_radius * particles.particles().spacing[i];
+      crack.particle = i;
+      crack.time     = t;
+      crack_list.push_back(crack);
+      bins[key(crack.centre)].push_back(crack_list.size() - 1);
+    }
+
+
+
+    template <int dim>
+    std::vector<unsigned int>
+    CrackingParticles<dim>::update(const double t)
+    {
+      std::vector<unsigned int> rows =
+        particles.release(particles.over_limit());
+
+      const unsigned int n_state = particles.material_state().size() /
+                                   std::max(1u, particles.n_particles());
+      const auto &state = particles.material_state();
+      if (damage_index < n_state)
+        for (unsigned int i = 0; i < particles.n_particles(); ++i)
+          if (!cracked[i] && !particles.is_released(i) &&
+              state[std::size_t(i) * n_state + damage_index] >=
+                parameters.critical_damage)
+            add_crack(i, largest_stretch_direction(i), t);
+      // The rows a new crack can change: those of the particles whose cell
+      // points lie within a support radius of it.
+      const double reach =
+        particles.max_support_radius() + largest_radius + largest_spacing;
+      for (unsigned int k = n_rebuilt; k < crack_list.size(); ++k)
+        {
+          const auto near =
+            particles.particles_within(crack_list[k].centre, reach);
+          rows.insert(rows.end(), near.begin(), near.end());
+        }
+      n_rebuilt = crack_list.size();
+      std::sort(rows.begin(), rows.end());
+      rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+      if (!rows.empty())
+        particles.rebuild_rows(rows, visibility());
+      return rows;
+    }
+
+
+
+#define INSTANTIATE(dim) template class CrackingParticles<dim>;
+    SPALL_INSTANTIATE(INSTANTIATE)
+#undef INSTANTIATE
+  } // namespace Fracture
+} // namespace Spall
