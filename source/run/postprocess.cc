@@ -22,7 +22,7 @@ namespace Spall
     directory = output_parameters.directory;
     if (root)
       std::filesystem::create_directories(directory);
-    MPI_Barrier(MPI_COMM_WORLD);
+    MPI_Barrier(communicator);
     if (root)
       {
         const std::string copy =
@@ -157,13 +157,12 @@ namespace Spall
   {
     // Statistics of time t; v holds the integer-step velocity only in the
     // momentum column's sense of v^{n+1/2} (the difference is O(dt)).
-    const MPI_Comm     communicator = model->get_communicator();
-    const unsigned int n            = model->n_nodes();
-    const auto        &m            = model->mass();
-    const auto        &u            = model->displacement;
-    const auto        &v            = model->velocity;
-    const auto        &clock        = integrator->clock();
-    const auto        &e            = integrator->energies();
+    const unsigned int n     = model->n_nodes();
+    const auto        &m     = model->mass();
+    const auto        &u     = model->displacement;
+    const auto        &v     = model->velocity;
+    const auto        &clock = integrator->clock();
+    const auto        &e     = integrator->energies();
     // Largest nodal velocity and displacement parameters (they show modes
     // that the MLS interpolant smooths away, e.g. hourglass).
     double vmax = 0, umax = 0;
@@ -260,7 +259,7 @@ namespace Spall
     summary.set("n_band_cells", model->n_band_cells());
     summary.set("n_constraints",
                 static_cast<unsigned int>(dealii::Utilities::MPI::sum(
-                  model->constraints().n_constraints(), MPI_COMM_WORLD)));
+                  model->constraints().n_constraints(), communicator)));
     summary.set("n_coupling_constraints", model->n_coupling_constraints);
     summary.set("n_mpi_ranks", model->n_ranks());
     if (model->efg())
@@ -309,7 +308,7 @@ namespace Spall
     summary.set("wall_time", wall);
     summary.set("peak_memory_bytes",
                 dealii::Utilities::MPI::sum(Memory::peak_resident_set_bytes(),
-                                            MPI_COMM_WORLD));
+                                            communicator));
     summary.set("peak_memory_scope", peak_memory_of_run ? "run" : "process");
     Output::JsonObject timers;
     for (const auto &entry :

@@ -15,10 +15,13 @@
 namespace Spall
 {
   template <int dim>
-  Simulation<dim>::Simulation(const Scene &scene, std::ostream &out)
+  Simulation<dim>::Simulation(const Scene   &scene,
+                              std::ostream  &out,
+                              const MPI_Comm communicator)
     : scene(scene)
     , out(out)
-    , root(dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+    , communicator(communicator)
+    , root(dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
     // CPU times too: on a shared machine the wall time of a phase includes
     // the time other processes held the cores, and a benchmark that
     // compares two runs needs what the run itself spent.
@@ -88,9 +91,8 @@ namespace Spall
   {
     {
       dealii::TimerOutput::Scope scope(timer, "discretization");
-      model = std::make_unique<Model<dim>>(model_parameters,
-                                           *material,
-                                           MPI_COMM_WORLD);
+      model =
+        std::make_unique<Model<dim>>(model_parameters, *material, communicator);
       model->setup();
     }
     std::vector<dealii::Point<dim>> points;
@@ -223,7 +225,10 @@ namespace Spall
 
 
   RunResult
-  run_scene(const Scene &scene, const bool validate_only, std::ostream &out)
+  run_scene(const Scene   &scene,
+            const bool     validate_only,
+            std::ostream  &out,
+            const MPI_Comm communicator)
   {
     auto go = [&](auto run) -> RunResult {
       run->setup();
@@ -234,11 +239,11 @@ namespace Spall
     // Only rank 0 talks.
     std::ostream  silent(nullptr);
     std::ostream &talk =
-      dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0 ? out
-                                                                    : silent;
+      dealii::Utilities::MPI::this_mpi_process(communicator) == 0 ? out
+                                                                  : silent;
     if (scene.dimension() == 2)
-      return go(std::make_unique<Simulation<2>>(scene, talk));
-    return go(std::make_unique<Simulation<3>>(scene, talk));
+      return go(std::make_unique<Simulation<2>>(scene, talk, communicator));
+    return go(std::make_unique<Simulation<3>>(scene, talk, communicator));
   }
 
 

@@ -1,6 +1,8 @@
 #ifndef spall_run_run_h
 #define spall_run_run_h
 
+#include <deal.II/base/mpi.h>
+
 #include <spall/scene/scene.h>
 
 #include <iosfwd>
@@ -26,9 +28,16 @@ namespace Spall
    * checked, but nothing is written. Input errors throw InputError (before
    * anything is written); a run that fails during the time loop (NaN,
    * energy guard) returns status "failed" after writing its summary.
+   *
+   * The run is spread over the ranks of @p communicator (every rank of it
+   * must call this); rank 0 of it talks on @p out and writes the files that
+   * are not per rank. A study that runs several scenes side by side gives
+   * each rank MPI_COMM_SELF.
    */
-  RunResult
-  run_scene(const Scene &scene, const bool validate_only, std::ostream &out);
+  RunResult run_scene(const Scene   &scene,
+                      const bool     validate_only,
+                      std::ostream  &out,
+                      const MPI_Comm communicator = MPI_COMM_WORLD);
 } // namespace Spall
 
 #endif

@@ -35,7 +35,13 @@ namespace Spall
   class Simulation
   {
   public:
-    Simulation(const Scene &scene, std::ostream &out);
+    /**
+     * A run of @p scene on the ranks of @p communicator, talking on @p out
+     * (give every rank but the first a silent stream).
+     */
+    Simulation(const Scene   &scene,
+               std::ostream  &out,
+               const MPI_Comm communicator);
 
     /**
      * Parse the scene, build the model and choose the time step; throws
@@ -69,6 +75,8 @@ namespace Spall
 
     const Scene  &scene;
     std::ostream &out;
+    /** The ranks this run is spread over. */
+    const MPI_Comm communicator;
 
     Effects                                       effects;
     Time::Parameters                              time_parameters;
@@ -80,7 +88,7 @@ namespace Spall
     std::unique_ptr<Probes<dim>>                  probes;
     dealii::Tensor<1, dim>                        gravity;
     std::unique_ptr<Time::CentralDifference<dim>> integrator;
-    /** Rank 0 writes the files that are not per rank. */
+    /** Rank 0 of the communicator writes the files that are not per rank. */
     const bool root;
 
     dealii::TimerOutput                   timer;
