@@ -4,8 +4,8 @@
 
 #include <spall/output/atomic_file.h>
 #include <spall/output/output_parameters.h>
-#include <spall/output/python_plot.h>
 #include <spall/study/compare.h>
+#include <spall/study/driver_tools.h>
 
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
@@ -216,17 +216,6 @@ namespace Spall
 
 
 
-    /** A CSV cell: ten digits as statistics.csv, empty if unknown. */
-    std::string
-    csv_cell(const std::optional<double> &value, const bool integer = false)
-    {
-      if (!value || !std::isfinite(*value))
-        return "";
-      return format(integer ? "%.0f" : "%.9e", *value + 0.);
-    }
-
-
-
     /** A Markdown cell: @p printf_format of value * scale, "–" if unknown. */
     std::string
     md_cell(const std::optional<double> &value,
@@ -247,23 +236,6 @@ namespace Spall
       if (!difference)
         return "";
       return " (" + format("%+.2f", 100 * *difference + 0.) + " %)";
-    }
-
-
-
-    /** A string as one CSV cell (RFC 4180 quoting) on one line. */
-    std::string
-    csv_string(std::string text)
-    {
-      for (char &c : text)
-        if (c == '\n' || c == '\r')
-          c = ' ';
-      if (text.find_first_of(",\"") == std::string::npos)
-        return text;
-      std::string quoted = "\"";
-      for (const char c : text)
-        quoted += (c == '"' ? std::string("\"\"") : std::string(1, c));
-      return quoted + "\"";
     }
 
 
@@ -303,13 +275,11 @@ namespace Spall
             const InputError  &error,
             const std::string &discretization)
     {
-      if (error.entry().empty())
-        return error.what();
-      const std::string where =
-        error.entry() == "Discretization"
-          ? "spall compare (Discretization = " + discretization + ")"
-          : base.location(error.entry());
-      return where + ": " + error.entry() + ": " + error.what();
+      return Study::located(base,
+                            error,
+                            {{"Discretization",
+                              "spall compare (Discretization = " +
+                                discretization + ")"}});
     }
 
 
@@ -394,12 +364,13 @@ namespace Spall
             const ComparedRun &run = table.runs[i];
             const Figures     &f   = table.figures[i];
             out << run.discretization << ',' << run.result.status << ','
-                << csv_cell(f.n_fe_cells, true) << ','
-                << csv_cell(f.n_particles, true) << ','
-                << csv_cell(f.n_steps, true) << ',' << csv_cell(f.wall_time)
-                << ',' << csv_cell(f.loop_time) << ','
-                << csv_cell(f.peak_memory_mb) << ','
-                << csv_cell(f.max_energy_error);
+                << Study::csv_number(f.n_fe_cells, true) << ','
+                << Study::csv_number(f.n_particles, true) << ','
+                << Study::csv_number(f.n_steps, true) << ','
+                << Study::csv_number(f.wall_time) << ','
+                << Study::csv_number(f.loop_time) << ','
+                << Study::csv_number(f.peak_memory_mb) << ','
+                << Study::csv_number(f.max_energy_error);
             if (table.n_probes > 0)
               for (unsigned int p = 0; p < table.n_probes; ++p)
                 {
@@ -409,10 +380,10 @@ namespace Spall
                   const auto arrival = [p](const Figures &g) {
                     return probe_arrival(g, p);
                   };
-                  out << ',' << csv_cell(peak(f)) << ','
-                      << csv_cell(table.difference(i, peak)) << ','
-                      << csv_cell(arrival(f)) << ','
-                      << csv_cell(table.difference(i, arrival));
+                  out << ',' << Study::csv_number(peak(f)) << ','
+                      << Study::csv_number(table.difference(i, peak)) << ','
+                      << Study::csv_number(arrival(f)) << ','
+                      << Study::csv_number(table.difference(i, arrival));
                 }
             else
               {
@@ -420,12 +391,12 @@ namespace Spall
                 const auto internal = [](const Figures &g) {
                   return g.internal;
                 };
-                out << ',' << csv_cell(f.kinetic) << ','
-                    << csv_cell(table.difference(i, kinetic)) << ','
-                    << csv_cell(f.internal) << ','
-                    << csv_cell(table.difference(i, internal));
+                out << ',' << Study::csv_number(f.kinetic) << ','
+                    << Study::csv_number(table.difference(i, kinetic)) << ','
+                    << Study::csv_number(f.internal) << ','
+                    << Study::csv_number(table.difference(i, internal));
               }
-            out << ',' << csv_string(run.result.message) << '\n';
+            out << ',' << Study::csv_string(run.result.message) << '\n';
           }
       });
     }
@@ -597,21 +568,12 @@ namespace Spall
     const bool root =
       dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
     const Scene base(scene_file, overrides);
-    for (const std::string &o : overrides)
-      if (dealii::Utilities::trim(o.substr(0, o.find('='))) == "Discretization")
-        throw InputError("",
-                         "--set '" + o +
-                           "': spall compare runs the scene with every "
+    Study::refuse_override(overrides,
+                           "Discretization",
+                           "spall compare runs the scene with every "
                            "Discretization (coupled, efg, fe) itself; drop "
                            "this --set");
-    base.prm.enter_subsection("Output");
-    const std::string parent = base.prm.get("Output directory");
-    base.prm.leave_subsection();
-    if (parent.empty())
-      throw InputError("",
-                       base.location("Output/Output directory") +
-                         ": Output/Output directory: the output directory "
-                         "must not be empty");
+    const std::string parent = Study::parent_output_directory(base);
 
     // Check all three before anything runs or is written.
     CompareResult                       result;
@@ -674,22 +636,14 @@ namespace Spall
         out << "\nspall compare: run " << i + 1 << " of " << result.runs.size()
             << ": Discretization = " << run.discretization << " -> "
             << run.result.output_directory << "/\n";
-        try
-          {
-            const std::string directory = run.result.output_directory;
-            run.result                  = run_scene(*scenes[i], false, out);
-            run.result.output_directory = directory;
-          }
-        catch (const InputError &e)
-          {
-            run.result.status  = "failed";
-            run.result.message = located(base, e, run.discretization);
-          }
-        catch (const std::exception &e)
-          {
-            run.result.status  = "failed";
-            run.result.message = std::string("internal error: ") + e.what();
-          }
+        run.result =
+          Study::run_variant(*scenes[i],
+                             run.result.output_directory,
+                             out,
+                             MPI_COMM_WORLD,
+                             [&](const InputError &e) {
+                               return located(base, e, run.discretization);
+                             });
       }
     if (!root)
       return result;
@@ -717,33 +671,15 @@ namespace Spall
         << std::ifstream(md).rdbuf() << "\nwrote " << csv << " and " << md
         << "\n";
 
-    const std::string script = SPALL_SOURCE_DIR "/scripts/plot_compare.py";
-    const std::string python = Output::find_python_with_matplotlib();
-    if (python.empty())
-      {
-        std::string tried;
-        for (const std::string &p : Output::python_candidates())
-          tried += (tried.empty() ? "" : ", ") + p;
-        err << "spall compare: NO PLOT MADE: no Python interpreter with "
-               "matplotlib was found (tried "
-            << tried
-            << "). compare.csv and compare.md are written. Install "
-               "matplotlib (e.g. apt-get install python3-matplotlib) or set "
-               "SPALL_PYTHON to an interpreter that has it, then run\n  "
-               "python3 "
-            << script << " " << parent << "\n";
-        return result;
-      }
-    out << std::flush;
-    err << std::flush;
-    const int status = Output::run_program({python, script, parent}, false);
-    if (status != 0)
-      throw std::runtime_error("the plot script " + script + " run with " +
-                               python + " failed (exit status " +
-                               std::to_string(status) +
-                               "); compare.csv and compare.md are written");
-    result.plotted = true;
-    out << "wrote " << parent << "/compare.png\n";
+    result.plotted =
+      Study::run_plot_script("spall compare",
+                             SPALL_SOURCE_DIR "/scripts/plot_compare.py",
+                             {parent},
+                             "compare.csv and compare.md",
+                             out,
+                             err);
+    if (result.plotted)
+      out << "wrote " << parent << "/compare.png\n";
     return result;
   }
 } // namespace Spall
