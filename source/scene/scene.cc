@@ -9,6 +9,7 @@
 #include <spall/material/interface.h>
 #include <spall/output/output_parameters.h>
 #include <spall/scene/scene.h>
+#include <spall/scene/sweep_parameters.h>
 #include <spall/time/time_parameters.h>
 
 #include <algorithm>
@@ -465,6 +466,7 @@ namespace Spall
     Constraints::BoundaryConditionParameters::declare_parameters(prm);
     Time::Parameters::declare_parameters(prm);
     Output::Parameters::declare_parameters(prm);
+    SweepParameters::declare_parameters(prm);
   }
 
 
