@@ -8,6 +8,7 @@
 #include <spall/scene/scene.h>
 #include <spall/study/compare.h>
 #include <spall/study/material_point.h>
+#include <spall/study/sweep.h>
 
 #include <tbb/global_control.h>
 
@@ -58,11 +59,22 @@ Comparing discretisations:
                           peaks against the coupled run) and compare.png
                           there (doc/user-guide.md)
 
+Ballistic-limit sweeps:
+  spall sweep [--set "Sub/Entry=value"] [--threads N] SCENE.prm
+                          run SCENE.prm once per velocity of Sweep/Striking
+                          velocities (Projectile/Striking velocity set to
+                          it), each into <Output directory>/v<velocity>/
+                          (spread over the ranks under mpirun), and write
+                          sweep.csv, sweep.json (Recht-Ipson fit, ballistic
+                          limit and its uncertainty) and sweep.png there
+                          (doc/user-guide.md)
+
 Exit status: 0 success, 1 invalid input, 2 the run failed (non-finite
 values, energy guard, a material point that failed, e.g. inverted), with
 its summary.json written (material-point: a step did not converge, the rows
 before it are written; compare: one of the three runs failed or was not
-valid, the others ran), 3 internal error.
+valid, the others ran; sweep: a run failed, the others ran), 3 internal
+error.
 )";
   /** Break @p text into lines of at most 76 characters after @p prefix. */
   void
@@ -415,6 +427,60 @@ valid, the others ran), 3 internal error.
       return 0;
     });
   }
+
+
+  /**
+   * `spall sweep [--set ...] [--threads N] SCENE.prm`: the arguments after
+   * "sweep" are @p args; @p argc and @p argv are for MPI.
+   */
+  int
+  sweep(const std::vector<std::string> &args, int &argc, char **&argv)
+  {
+    CommandArguments arguments;
+    try
+      {
+        arguments =
+          parse_arguments(args,
+                          {" of sweep",
+                           "scene file",
+                           true,
+                           "sweep needs a scene file: spall sweep SCENE.prm"},
+                          [](const std::string &, CommandArguments &) {
+                            return false;
+                          });
+        if (arguments.done)
+          return 0;
+      }
+    catch (const Spall::InputError &e)
+      {
+        std::cerr << "spall: error: " << e.what() << "\n";
+        return 1;
+      }
+
+    dealii::Utilities::MPI::MPI_InitFinalize mpi(
+      argc, argv, dealii::numbers::invalid_unsigned_int);
+    const auto thread_limit = limit_threads(arguments.threads);
+    // sweep_scene() locates its messages itself.
+    const std::unique_ptr<Spall::ParameterFile> no_file;
+    return exit_status(no_file, [&]() {
+      const Spall::Study::SweepResult result = Spall::Study::sweep_scene(
+        arguments.file, arguments.overrides, std::cout, std::cerr);
+      if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0 &&
+          result.any_failed())
+        {
+          for (const Spall::Study::SweepRun &run : result.runs)
+            if (run.result.status == "failed")
+              std::cerr << "spall sweep: the run at " << run.striking_velocity
+                        << " m/s failed: " << run.result.message << "\n";
+          std::cerr << "spall sweep: not every run completed; "
+                    << result.output_directory
+                    << "/sweep.csv says which and why\n";
+        }
+      // Rank 0 knows every run; the others their own (no collective
+      // here: a rank that threw above is not waiting for it).
+      return result.any_failed() ? 2 : 0;
+    });
+  }
 } // namespace
 
 
@@ -426,6 +492,8 @@ main(int argc, char **argv)
     return material_point(std::vector<std::string>(argv + 2, argv + argc));
   if (argc > 1 && std::string(argv[1]) == "compare")
     return compare(std::vector<std::string>(argv + 2, argv + argc), argc, argv);
+  if (argc > 1 && std::string(argv[1]) == "sweep")
+    return sweep(std::vector<std::string>(argv + 2, argv + argc), argc, argv);
   bool             validate = false;
   CommandArguments arguments;
   try

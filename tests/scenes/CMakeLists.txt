@@ -37,6 +37,7 @@ spall_cli_test(help
   --stdout [=[--validate]=] --stdout [=[--set "Sub/Entry=value"]=]
   --stdout [=[^  spall material-point \[--set "Sub/Entry=value"\] FILE\.prm$]=]
   --stdout [=[^  spall compare \[--set "Sub/Entry=value"\] \[--threads N\] SCENE\.prm$]=]
+  --stdout [=[^  spall sweep \[--set "Sub/Entry=value"\] \[--threads N\] SCENE\.prm$]=]
   -- ${BIN} --help)
 spall_cli_test(print_parameters
   --stdout [=[^ *set Dilation += 1\.6$]=]
@@ -463,3 +464,99 @@ spall_cli_test(compare_set_discretization
   --stderr [=[^spall: error: --set 'Discretization=fe': spall compare runs the scene with every Discretization \(coupled, efg, fe\) itself. drop this --set$]=]
   --no-output compare-bar-output
   -- ${BIN} compare --set Discretization=fe compare_bar.prm)
+
+# spall sweep: the sphere of parameter_files/sphere-rebound-axisymmetric.prm
+# struck at 3, 5 and 8 m/s for 20 us (about 130 steps each; the sphere is
+# still in contact, so none perforates and the ballistic limit is "not
+# known, above 8 m/s"). check_sweep.py: one row per velocity in order, each
+# completed, with the run's own Vs, Vr, perforation and wall time from its
+# summary.json (to the CSV's ten digits), and sweep.json with the same
+# velocities and the keys of the fit. The reference band and the (made-up)
+# points of good/sweep_points.csv go into sweep.json for the plot, which is
+# checked where the configure step finds matplotlib.
+set(SPALL_SPHERE ${CMAKE_SOURCE_DIR}/parameter_files/sphere-rebound-axisymmetric.prm)
+set(SPALL_SWEEP_CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_sweep.py)
+set(SPALL_SWEEP_SHORT --set "Time/End time=2e-5" --set "Output/Write particles=false"
+  --set "Output/Test mode=true" --set "Output/Statistics interval=10")
+set(sweep_plot)
+if(SPALL_NO_MATPLOTLIB EQUAL 0)
+  set(sweep_plot --file sphere-rebound-axisymmetric/sweep.png)
+endif()
+spall_cli_test(sweep_run
+  --copy ${SPALL_SPHERE} --copy ${SPALL}/good/sweep_points.csv
+  --stdout [=[^spall sweep: run 1 of 3: Vs = 3 m/s -> sphere-rebound-axisymmetric/v3/$]=]
+  --stdout [=[^spall sweep: run 3 of 3: Vs = 8 m/s -> sphere-rebound-axisymmetric/v8/$]=]
+  --stdout [=[^  ballistic limit: not known \(no run perforated: the limit lies above 8 m/s\)$]=]
+  --file-matches sphere-rebound-axisymmetric/sweep.csv [=[^striking_velocity \[m/s\],residual_velocity \[m/s\],perforated,status,wall_time \[s\],max_penetration \[m\],directory,message$]=]
+  --file-matches sphere-rebound-axisymmetric/sweep.csv [=[^5\.000000000e\+00,[0-9.e+-]+,false,completed,[0-9.e+-]+,[0-9.e+-]+,sphere-rebound-axisymmetric/v5,$]=]
+  --file-matches sphere-rebound-axisymmetric/sweep.json [=["recht_ipson": null,]=]
+  --file-matches sphere-rebound-axisymmetric/sweep.json [=["ballistic_limit": null,]=]
+  --file-matches sphere-rebound-axisymmetric/sweep.json [=["reference_band": \[4\.0, 6\.0\],]=]
+  --file-matches sphere-rebound-axisymmetric/sweep.json [=["citation": \["cli test input, not a measurement", "cli test input, not a measurement"\]]=]
+  --file-matches sphere-rebound-axisymmetric/v8/overrides.txt [=[^--set "Projectile/Striking velocity=8"$]=]
+  ${sweep_plot}
+  -- bash -c [=["$0" sweep --set "Sweep/Striking velocities=3, 5, 8" "${@:2}" sphere-rebound-axisymmetric.prm || exit
+python3 "$1" sphere-rebound-axisymmetric 3 5 8]=] ${BIN} ${SPALL_SWEEP_CHECK}
+     ${SPALL_SWEEP_SHORT}
+     --set "Sweep/Reference ballistic limit band=4, 6"
+     --set "Sweep/Experimental data=sweep_points.csv")
+
+# Under mpirun with 2 ranks: rank 0 runs 3 and 8 m/s, rank 1 5 m/s, each a
+# serial run, and the residual velocities are those of the serial sweep
+# exactly (the same runs; only where they run differs).
+spall_cli_test(sweep_mpi
+  --copy ${SPALL_SPHERE}
+  --stdout [=[^spall sweep: run 2 of 3: Vs = 5 m/s -> mpi/v5/ \(rank 1\)$]=]
+  --stdout [=[^  valid. 3 striking velocities on 2 MPI ranks]=]
+  -- bash -c [=[export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+args=(--set "Sweep/Striking velocities=3, 5, 8" --threads 1 "${@:2}" sphere-rebound-axisymmetric.prm)
+SPALL_PYTHON=/nonexistent "$0" sweep --set "Output/Output directory=serial" "${args[@]}" || exit
+SPALL_PYTHON=/nonexistent mpirun --oversubscribe -np 2 "$0" sweep --set "Output/Output directory=mpi" "${args[@]}" || exit
+python3 "$1" mpi 3 5 8 --same-as serial]=] ${BIN} ${SPALL_SWEEP_CHECK}
+     ${SPALL_SWEEP_SHORT})
+set_tests_properties(cli/sweep_mpi PROPERTIES TIMEOUT 120)
+
+# Without an interpreter that has matplotlib: an explicit message, the
+# tables, no plot, exit code 0.
+spall_cli_test(sweep_no_matplotlib
+  --copy ${SPALL_SPHERE}
+  --stderr [=[^spall sweep: NO PLOT MADE: no Python interpreter with matplotlib was found \(tried /nonexistent/python3\)\. sweep\.csv and sweep\.json are written\.]=]
+  --file sphere-rebound-axisymmetric/sweep.csv
+  --file sphere-rebound-axisymmetric/sweep.json
+  -- bash -c [=[SPALL_PYTHON=/nonexistent/python3 "$0" sweep "${@:1}" sphere-rebound-axisymmetric.prm || exit
+if [ -e sphere-rebound-axisymmetric/sweep.png ]
+then
+  echo "sweep.png was written"
+  exit 9
+fi]=] ${BIN} --set "Sweep/Striking velocities=5" ${SPALL_SWEEP_SHORT})
+
+# Bad sweeps: exit 1, a located message, nothing written.
+spall_cli_test(sweep_no_velocities
+  --copy ${SPALL_SPHERE} --exit 1
+  --stderr [=[^spall: error: sphere-rebound-axisymmetric\.prm \(entry 'Sweep/Striking velocities' not set: default value\): Sweep/Striking velocities: spall sweep needs the velocities to run: set Sweep/Striking velocities = v1, v2, \.\.\. \(m/s\) in the scene or with --set$]=]
+  --no-output sphere-rebound-axisymmetric
+  -- ${BIN} sweep sphere-rebound-axisymmetric.prm)
+spall_cli_test(sweep_no_projectile
+  --copy ${SPALL}/good/small_box.prm --exit 1
+  --stderr [=[^spall: error: small_box\.prm \(entry 'Effects/Contact' not set: default value\): Effects/Contact: spall sweep varies the striking velocity of the projectile, and this scene has none: set Effects/Contact = true and describe the projectile in subsection Projectile$]=]
+  --no-output small-box-output
+  -- ${BIN} sweep --set "Sweep/Striking velocities=3" small_box.prm)
+spall_cli_test(sweep_set_striking_velocity
+  --copy ${SPALL_SPHERE} --exit 1
+  --stderr [=[^spall: error: --set 'Projectile/Striking velocity=10': spall sweep sets the striking velocity of each run from Sweep/Striking velocities. drop this --set]=]
+  --no-output sphere-rebound-axisymmetric
+  -- ${BIN} sweep --set "Sweep/Striking velocities=3" --set "Projectile/Striking velocity=10" sphere-rebound-axisymmetric.prm)
+spall_cli_test(sweep_duplicate_velocity
+  --copy ${SPALL_SPHERE} --exit 1
+  --stderr [=[^spall: error: --set: Sweep/Striking velocities: 5 m/s is given twice. give each velocity once$]=]
+  --no-output sphere-rebound-axisymmetric
+  -- ${BIN} sweep --set "Sweep/Striking velocities=3, 5, 5" sphere-rebound-axisymmetric.prm)
+spall_cli_test(sweep_bad_csv
+  --copy ${SPALL_SPHERE} --copy ${SPALL}/bad/sweep_points_bad.csv --exit 1
+  --stderr [=[^spall: error: sweep_points_bad\.csv:3: residual_velocity: 'fast' is not a finite number \(m/s\) \(the file of Sweep/Experimental data, --set\)$]=]
+  --no-output sphere-rebound-axisymmetric
+  -- ${BIN} sweep --set "Sweep/Striking velocities=3" --set "Sweep/Experimental data=sweep_points_bad.csv" sphere-rebound-axisymmetric.prm)
+spall_cli_test(sweep_missing_scene --exit 1
+  --stderr [=[^spall: error: sweep needs a scene file: spall sweep SCENE\.prm$]=]
+  --no-output spall-output
+  -- ${BIN} sweep)
