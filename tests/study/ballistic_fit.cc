@@ -98,7 +98,7 @@ TEST(RechtIpson, RecoversKnownParameters)
 TEST(RechtIpson, RecoversOtherParameters)
 {
   for (const auto &[a, p, vbl] : std::vector<std::array<double, 3>>{
-         {0.95, 1.3, 150}, {0.6, 4.5, 420}, {0.9, 2.0, 360}})
+         {{0.95, 1.3, 150}}, {{0.6, 4.5, 420}}, {{0.9, 2.0, 360}}})
     {
       const auto points = synthetic(
         a, p, vbl, {vbl * 1.05, vbl * 1.2, vbl * 1.5, vbl * 2, vbl * 3});
@@ -132,7 +132,8 @@ TEST(RechtIpson, NonPerforatingShotsCountAsZero)
 // Shots with a deterministic scatter of up to 4 % of Vr: the fit is a
 // least-squares minimum, so its sum of squares is at most that of the
 // parameters that made the data (and of a point nearby), and it lands near
-// them (the scatter moves Vbl by some m/s, not by tens).
+// them (this scatter moves Vbl by 1.9 m/s and a by 1.3 %; 20 m/s and 10 %
+// allowed, so that only a fit that lost the minimum fails).
 TEST(RechtIpson, NoisyShotsFitAtLeastAsWellAsTheTruth)
 {
   const double a = 0.85, p = 2.5, vbl = 360;
