@@ -7,14 +7,18 @@
 // Grading (see meshes/README.md): a core |x|, |y| <= a around the axis has
 // cells of size h in x and y; four blocks join it to the outer sides along
 // rays from the core corners to the slab corners (an O-grid), with cells
-// that grow by the factor q_r per cell along the rays; through the
-// thickness the layers grow by q_z per layer from h at the front face. The
+// that grow by the factor qr per cell along the rays; through the
+// thickness the layers grow by qz per layer from h at the front face. The
 // mesh is hanchak-slab-quarter.geo at the same h mirrored at x = 0 and
 // y = 0 (four times its cells).
 //
-// h is the ONELAB parameter "Parameters/h", which Spall sets from its mesh
-// size (read_gmsh_mesh, particles_from_mesh); gmsh -setnumber h 0.005 sets
-// it on the command line.
+// h, R (= W, named as the radius of the axisymmetric file), T, a, qr and
+// qz are the ONELAB parameters "Parameters/h", "Parameters/R", ...,
+// "Parameters/qz", with the Hanchak slab as defaults. Spall sets h from its
+// mesh size (Geometry/Mesh/Mesh size) and the others from
+// Geometry/Mesh/Parameters (e.g. "T=0.3, qz=1"); gmsh -setnumber h 0.005
+// -setnumber T 0.3 sets them on the command line. qr = qz = 1 gives uniform
+// cells.
 //
 // Physical groups (ids are Spall's material and boundary ids):
 //   volume  1 "concrete"
@@ -22,18 +26,45 @@
 //   surface 2 "back"     (z = T)
 //   surface 3 "lateral"  (|x| = W and |y| = W)
 DefineConstant[ h = {0.01, Min 0.001, Max 0.1, Name "Parameters/h"} ];
+// half of the 610 mm side (named R as the axisymmetric radius)
+DefineConstant[ R = {0.305, Name "Parameters/R"} ];
+W = R;
+// thickness
+DefineConstant[ T = {0.178, Name "Parameters/T"} ];
+// half width of the uniform core (about 6 projectile diameters)
+DefineConstant[ a = {0.075, Name "Parameters/a"} ];
+// growth factor of the cells along the rays (1: uniform)
+DefineConstant[ qr = {1.12, Name "Parameters/qr"} ];
+// growth factor of the layers through the thickness (1: uniform)
+DefineConstant[ qz = {1.08, Name "Parameters/qz"} ];
 
-W = 0.305;  // half of the 610 mm side
-T = 0.178;  // thickness
-a = 0.075;  // half width of the uniform core (about 6 projectile diameters)
-q_r = 1.12; // growth factor of the cells along the rays
-q_z = 1.08; // growth factor of the layers through the thickness
+// Refuse values that make no mesh (gmsh stops with the message).
+If (!(T > 0))
+  Error("Parameters/T: the thickness T must be > 0 m, got %g", T);
+EndIf
+If (!(a > 0) || !(a < W))
+  Error("Parameters/a: the core half width a must lie in (0, R) = (0, %g) m, got %g",
+        W, a);
+EndIf
+If (!(qr >= 1) || !(qz >= 1))
+  Error("Parameters/qr, qz: the growth factors must be >= 1, got qr = %g, qz = %g",
+        qr, qz);
+EndIf
 
 // Cell counts from h, as in hanchak-slab-quarter.geo (2 n_c across the core
 // so that the mesh is symmetric about x = 0 and y = 0).
 n_c = Ceil(a / h - 1e-6);
-n_r = Max(1, Ceil(Log(1 + (W - a) * (q_r - 1) / h) / Log(q_r) - 1e-6));
-n_z = Max(1, Ceil(Log(1 + T * (q_z - 1) / h) / Log(q_z) - 1e-6));
+// A factor of 1 (uniform cells) is the limit L / h of the series.
+If (qr == 1)
+  n_r = Max(1, Ceil((W - a) / h - 1e-6));
+Else
+  n_r = Max(1, Ceil(Log(1 + (W - a) * (qr - 1) / h) / Log(qr) - 1e-6));
+EndIf
+If (qz == 1)
+  n_z = Max(1, Ceil(T / h - 1e-6));
+Else
+  n_z = Max(1, Ceil(Log(1 + T * (qz - 1) / h) / Log(qz) - 1e-6));
+EndIf
 
 // Core corners 1-4 and slab corners 5-8, counter-clockwise from (-, -).
 Point(1) = {-a, -a, 0};
@@ -70,15 +101,19 @@ Curve Loop(5) = {-4, 12, 8, -9};
 Plane Surface(5) = {5};            // block toward x = -W
 
 Transfinite Curve{1 : 8} = 2 * n_c + 1;
-Transfinite Curve{9 : 12} = n_r + 1 Using Progression q_r;
+Transfinite Curve{9 : 12} = n_r + 1 Using Progression qr;
 Transfinite Surface{1 : 5};
 Recombine Surface{1 : 5};
 
-// Layers whose thickness grows by q_z from the front face: cumulative
-// heights (q_z^k - 1) / (q_z^n_z - 1).
+// Layers whose thickness grows by qz from the front face: cumulative
+// heights (qz^k - 1) / (qz^n_z - 1), k / n_z for qz = 1.
 For k In {1 : n_z}
   layer_cells[k - 1] = 1;
-  layer_heights[k - 1] = (q_z^k - 1) / (q_z^n_z - 1);
+  If (qz == 1)
+    layer_heights[k - 1] = k / n_z;
+  Else
+    layer_heights[k - 1] = (qz^k - 1) / (qz^n_z - 1);
+  EndIf
 EndFor
 Extrude {0, 0, T} { Surface{1 : 5}; Layers{layer_cells[], layer_heights[]}; Recombine; }
 
