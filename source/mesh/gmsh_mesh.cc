@@ -41,8 +41,55 @@ namespace Spall
        */
       constexpr double degenerate_tolerance = 1e-10;
 
+      /** Where the ONELAB numbers a .geo can receive live ("Parameters/h"
+       * for mesh_size, "Parameters/<name>" for GeoParameters). */
+      const std::string parameter_prefix = "Parameters/";
+
       /** ONELAB parameter through which a .geo can receive mesh_size. */
-      const std::string mesh_size_parameter = "Parameters/h";
+      const std::string mesh_size_parameter = parameter_prefix + "h";
+
+      /** Removes every ONELAB number under parameter_prefix, so that no
+       * value set for one file reaches the next. */
+      void
+      clear_parameters()
+      {
+        std::vector<std::string> names;
+        gmsh::onelab::getNames(names, parameter_prefix + ".*");
+        for (const std::string &name : names)
+          gmsh::onelab::clear(name);
+      }
+
+      /**
+       * The names, without parameter_prefix and sorted, of the ONELAB
+       * numbers under parameter_prefix that the file just parsed declared.
+       * A DefineConstant makes gmsh's parser a client of the parameter
+       * ("clients" in its JSON); a number only set through the API has no
+       * client.
+       */
+      std::vector<std::string>
+      declared_parameters()
+      {
+        std::vector<std::string> names, declared;
+        gmsh::onelab::getNames(names, parameter_prefix + ".*");
+        for (const std::string &name : names)
+          {
+            std::string json;
+            gmsh::onelab::get(json, name);
+            if (json.find("\"clients\"") != std::string::npos)
+              declared.push_back(name.substr(parameter_prefix.size()));
+          }
+        std::sort(declared.begin(), declared.end());
+        return declared;
+      }
+
+      std::string
+      comma_list(const std::vector<std::string> &names)
+      {
+        std::string list;
+        for (const std::string &name : names)
+          list += (list.empty() ? "" : ", ") + name;
+        return list.empty() ? "none" : list;
+      }
 
       /**
        * What the reader needs of a cell type beyond GmshCellType: the node
@@ -159,7 +206,7 @@ namespace Spall
                   gmsh::option::getNumber(name, value);
                   saved_options.emplace_back(name, value);
                 }
-              gmsh::onelab::clear(mesh_size_parameter);
+              clear_parameters();
               gmsh::clear();
             }
           catch (const std::string &message)
@@ -173,7 +220,7 @@ namespace Spall
           try
             {
               gmsh::clear();
-              gmsh::onelab::clear(mesh_size_parameter);
+              clear_parameters();
               for (const auto &option : saved_options)
                 gmsh::option::setNumber(option.first, option.second);
             }
@@ -1059,19 +1106,63 @@ namespace Spall
 
 
 
-    template <int dim>
-    GmshMesh
-    read_gmsh_mesh(const std::string &filename, const double mesh_size)
+    namespace
     {
+      bool
+      is_geo_file(const std::string &filename)
+      {
+        return ends_with(filename, ".geo") ||
+               ends_with(filename, ".geo_unrolled");
+      }
+
+      void
+      check_readable(const std::string &filename)
       {
         std::ifstream file(filename);
         if (!file)
           throw std::runtime_error("read_gmsh_mesh: cannot open mesh file '" +
                                    filename + "'");
       }
-      const bool is_geo =
-        ends_with(filename, ".geo") || ends_with(filename, ".geo_unrolled");
+    } // namespace
+
+
+
+    std::vector<std::string>
+    geo_parameter_names(const std::string   &filename,
+                        const GeoParameters &parameters)
+    {
+      check_readable(filename);
+      const std::string context = "geo_parameter_names('" + filename + "')";
+      if (!is_geo_file(filename))
+        throw std::runtime_error(context + ": not a .geo file");
+      GmshSession session;
+      return guarded(session, context, [&] {
+        for (const auto &[name, value] : parameters)
+          gmsh::onelab::setNumber(parameter_prefix + name, {value});
+        gmsh::merge(filename);
+        return declared_parameters();
+      });
+    }
+
+
+
+    template <int dim>
+    GmshMesh
+    read_gmsh_mesh(const std::string   &filename,
+                   const double         mesh_size,
+                   const GeoParameters &parameters)
+    {
+      check_readable(filename);
+      const bool        is_geo  = is_geo_file(filename);
       const std::string context = "read_gmsh_mesh('" + filename + "')";
+      if (!is_geo && !parameters.empty())
+        throw std::runtime_error(context +
+                                 ": ONELAB parameters can only be set on a "
+                                 ".geo file; a mesh file has nothing to set");
+      if (mesh_size > 0 && parameters.count("h"))
+        throw std::runtime_error(context +
+                                 ": the parameter 'h' is the mesh size; "
+                                 "give it once, as the mesh size");
 
       GmshSession session;
       return guarded(session, context, [&] {
@@ -1080,7 +1171,21 @@ namespace Spall
             gmsh::onelab::setNumber(mesh_size_parameter, {mesh_size});
             gmsh::option::setNumber("Mesh.MeshSizeMax", mesh_size);
           }
+        for (const auto &[name, value] : parameters)
+          gmsh::onelab::setNumber(parameter_prefix + name, {value});
         gmsh::merge(filename);
+        if (!parameters.empty())
+          {
+            const std::vector<std::string> declared = declared_parameters();
+            for (const auto &parameter : parameters)
+              if (!std::binary_search(declared.begin(),
+                                      declared.end(),
+                                      parameter.first))
+                throw std::runtime_error(
+                  context + ": the file declares no ONELAB parameter '" +
+                  parameter_prefix + parameter.first +
+                  "'; the parameters it declares are: " + comma_list(declared));
+          }
         if (is_geo)
           {
             std::vector<int> types;
@@ -1094,6 +1199,7 @@ namespace Spall
         GmshMesh mesh = read_model<dim>(filename);
         if (is_geo && mesh_size > 0)
           mesh.mesh_size = mesh_size;
+        mesh.parameters = parameters;
         return mesh;
       });
     }
@@ -1179,8 +1285,10 @@ namespace Spall
 
 
 
-#define SPALL_INSTANTIATE_GMSH_MESH(dim) \
-  template GmshMesh read_gmsh_mesh<dim>(const std::string &, double);
+#define SPALL_INSTANTIATE_GMSH_MESH(dim)                     \
+  template GmshMesh read_gmsh_mesh<dim>(const std::string &, \
+                                        double,              \
+                                        const GeoParameters &);
     SPALL_INSTANTIATE(SPALL_INSTANTIATE_GMSH_MESH)
 #undef SPALL_INSTANTIATE_GMSH_MESH
   } // namespace Mesh

@@ -246,11 +246,28 @@ namespace Spall
 
 
 
+    template <int dim>
+    void
+    create_triangulation(const std::string               &filename,
+                         const double                     mesh_size,
+                         const GeoParameters             &parameters,
+                         dealii::Triangulation<dim, dim> &tria)
+    {
+      create_triangulation(read_gmsh_mesh<dim>(filename, mesh_size, parameters),
+                           tria);
+    }
+
+
+
 #define SPALL_INSTANTIATE_TRIANGULATION(dim)                                  \
   template void create_triangulation<dim>(const GmshMesh &,                   \
                                           dealii::Triangulation<dim, dim> &); \
   template void create_triangulation<dim>(const std::string &,                \
                                           double,                             \
+                                          dealii::Triangulation<dim, dim> &); \
+  template void create_triangulation<dim>(const std::string &,                \
+                                          double,                             \
+                                          const GeoParameters &,              \
                                           dealii::Triangulation<dim, dim> &);
     SPALL_INSTANTIATE(SPALL_INSTANTIATE_TRIANGULATION)
 #undef SPALL_INSTANTIATE_TRIANGULATION

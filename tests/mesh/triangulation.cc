@@ -1,10 +1,10 @@
 // gmsh meshes read into GmshMesh and into deal.II triangulations: cell
 // counts, positive measures, exact volumes, material and boundary ids from
 // physical groups, .geo files meshed at two sizes, the errors for invalid
-// cells and for cells the FE far field cannot use, and every mesh of
-// meshes/ at its default and a coarser size. Test meshes are in
-// tests/mesh/data (their .geo files say how the .msh files were made; the
-// hand-written .msh files say what is wrong in them).
+// cells and for cells the FE far field cannot use, every mesh of meshes/ at
+// its default and a coarser size, and the ONELAB parameters of the slabs. Test
+// meshes are in tests/mesh/data (their .geo files say how the .msh files were
+// made; the hand-written .msh files say what is wrong in them).
 #include <deal.II/grid/tria.h>
 #include <deal.II/grid/tria_accessor.h>
 #include <deal.II/grid/tria_iterator.h>
@@ -493,6 +493,98 @@ TEST(Meshes, HanchakSlab)
       expect_graded(quarter, h_used, 10);
       expect_graded(axisymmetric, h_used, 3);
     }
+}
+
+// The ONELAB parameters of the slab meshes (Geometry/Mesh/Parameters): the
+// names each file declares; T, R and the growth factors change the mesh as
+// meshes/README.md says (qz = 1 and qr = 1: uniform cells, the counts
+// L / h); a value the file refuses, a name it does not declare, "h" beside a
+// mesh size and parameters for a .msh are errors; nothing carries over to
+// the next read.
+TEST(Meshes, HanchakSlabParameters)
+{
+  const std::vector<std::string> declared = {"R", "T", "a", "h", "qr", "qz"};
+  for (const char *file : {"hanchak-slab-axisymmetric.geo",
+                           "hanchak-slab-quarter.geo",
+                           "hanchak-slab-3d.geo"})
+    EXPECT_EQ(geo_parameter_names(meshes(file)), declared) << file;
+  const std::string axisymmetric = meshes("hanchak-slab-axisymmetric.geo");
+
+  // qz = 1: n_z = Ceil(T / h) = 18 uniform layers of T / 18 instead of 12
+  // growing ones; with qr = 1 also n_r = Ceil((R - a) / h) = 23 cells of
+  // (R - a) / 23 beyond the core's 8.
+  const double R = 0.305, T = 0.178, a = 0.075, h = 0.01;
+  {
+    Triangulation<2> tria;
+    create_triangulation(axisymmetric, h, {{"qz", 1}}, tria);
+    EXPECT_EQ(tria.n_active_cells(), (8u + 12u) * 18u);
+    for (const auto &cell : tria.active_cell_iterators())
+      EXPECT_NEAR(cell->extent_in_direction(1), T / 18, 1e-9 * T);
+  }
+  {
+    Triangulation<2> tria;
+    create_triangulation(axisymmetric, h, {{"qr", 1}, {"qz", 1}}, tria);
+    EXPECT_EQ(tria.n_active_cells(), (8u + 23u) * 18u);
+    for (const auto &cell : tria.active_cell_iterators())
+      EXPECT_NEAR(cell->extent_in_direction(0),
+                  cell->center()[0] < a ? a / 8 : (R - a) / 23,
+                  1e-9 * R);
+  }
+
+  // T and R: the measures follow (0.3 x 0.5 m section, 2 x 0.5 x 0.3 m^3 of
+  // the quarter); the default read afterwards is the default mesh again.
+  {
+    const GmshMesh mesh =
+      read_gmsh_mesh<2>(axisymmetric, 0, {{"T", 0.3}, {"R", 0.5}});
+    const GeoParameters expected = {{"R", 0.5}, {"T", 0.3}};
+    EXPECT_EQ(mesh.parameters, expected);
+    Triangulation<2> tria;
+    create_triangulation(mesh, tria);
+    EXPECT_NEAR(total_measure(tria), 0.5 * 0.3, 1e-12);
+    expect_measures(boundary_measure(tria),
+                    {{1, 0.5}, {2, 0.5}, {3, 0.3}, {4, 0.3}},
+                    1e-12);
+  }
+  {
+    Triangulation<3> tria;
+    create_triangulation(meshes("hanchak-slab-quarter.geo"),
+                         0.02,
+                         {{"T", 0.3}, {"R", 0.5}, {"qz", 1}},
+                         tria);
+    EXPECT_NEAR(total_measure(tria), 0.5 * 0.5 * 0.3, 1e-12);
+  }
+  {
+    Triangulation<2> tria;
+    create_triangulation(axisymmetric, 0, tria);
+    EXPECT_EQ(tria.n_active_cells(), 240u);
+    EXPECT_NEAR(total_measure(tria), R * T, 1e-12);
+  }
+
+  // The errors name the file and the parameter.
+  std::string m = error_of([&] {
+    read_gmsh_mesh<2>(axisymmetric, 0, {{"T", 0.3}, {"t", 1}});
+  });
+  expect_contains(m, "hanchak-slab-axisymmetric.geo");
+  expect_contains(m, "declares no ONELAB parameter 'Parameters/t'");
+  expect_contains(m, "the parameters it declares are: R, T, a, h, qr, qz");
+  m = error_of([&] { read_gmsh_mesh<2>(axisymmetric, 0, {{"qz", 0.9}}); });
+  expect_contains(m,
+                  "the growth factors must be >= 1, got qr = 1.12, qz = 0.9");
+  m = error_of([&] { geo_parameter_names(axisymmetric, {{"a", 0.4}}); });
+  expect_contains(m, "the core radius a must lie in (0, R) = (0, 0.305) m");
+  m = error_of([&] { read_gmsh_mesh<2>(axisymmetric, 0.01, {{"h", 0.02}}); });
+  expect_contains(m, "the parameter 'h' is the mesh size");
+  m = error_of([&] {
+    read_gmsh_mesh<3>(data("sheared_block_v4.msh"), 0, {{"T", 1}});
+  });
+  expect_contains(m, "a mesh file has nothing to set");
+  m = error_of([&] { geo_parameter_names(data("sheared_block_v4.msh")); });
+  expect_contains(m, "not a .geo file");
+  {
+    Triangulation<2> tria;
+    create_triangulation(axisymmetric, 0, tria);
+    EXPECT_EQ(tria.n_active_cells(), 240u);
+  }
 }
 
 TEST(Meshes, Bar)

@@ -51,6 +51,15 @@ namespace Spall
     const GmshCellType &gmsh_cell_type(int gmsh_type);
 
     /**
+     * Numbers to set on a .geo before it is parsed: name -> value, each
+     * set as the ONELAB number "Parameters/<name>", which the file declares
+     * with
+     *   DefineConstant[ T = {0.178, Name "Parameters/T"} ];
+     * (units: those of the file; Spall's meshes are in m).
+     */
+    using GeoParameters = std::map<std::string, double>;
+
+    /**
      * The cells of dimension dim of a gmsh mesh, and the boundary ids of
      * its (dim-1) elements, as read_gmsh_mesh() returns them.
      *
@@ -72,6 +81,10 @@ namespace Spall
       /** The element size a .geo was meshed with (read_gmsh_mesh()'s
        * mesh_size); 0 for the file's own sizes and for a .msh. Units: m. */
       double mesh_size = 0;
+
+      /** The ONELAB numbers a .geo was meshed with besides mesh_size
+       * (read_gmsh_mesh()'s parameters); empty for a .msh. */
+      GeoParameters parameters;
 
       /** All nodes of the gmsh model, also those no cell uses. Units: m. */
       std::vector<dealii::Point<3>> nodes;
@@ -167,13 +180,21 @@ namespace Spall
      * size of any .geo. Sizes the file prescribes below the cap are kept.
      * If <= 0, the file's own sizes are used. Ignored for .msh input.
      *
+     * @param parameters For .geo input only: each name -> value is set as
+     * the ONELAB number "Parameters/<name>" before the file is parsed. The
+     * file must declare every one of them (DefineConstant[ ... Name
+     * "Parameters/<name>" ]); "h" may not be among them when @p mesh_size
+     * > 0, which sets it.
+     *
      * Elements of an entity that are all negatively oriented (a 2D surface
      * meshed clockwise, a mirrored mesh) are reordered to positive
      * orientation; an element whose orientation differs from the rest of
      * its entity is inverted.
      *
      * @throws std::runtime_error naming the file for: a missing or
-     * unreadable file; a file gmsh cannot read; no elements of dimension
+     * unreadable file; @p parameters given for a .msh, a parameter the .geo
+     * does not declare (the message lists those it does), or "h" together
+     * with a mesh size; a file gmsh cannot read; no elements of dimension
      * dim; elements of a higher dimension; an unsupported element type
      * (named); an inverted or degenerate element, i.e. a Jacobian
      * determinant of the wrong sign or with |det J| <= 1e-10 diam^dim
@@ -195,7 +216,25 @@ namespace Spall
      * not finalise gmsh.
      */
     template <int dim>
-    GmshMesh read_gmsh_mesh(const std::string &filename, double mesh_size = 0);
+    GmshMesh read_gmsh_mesh(const std::string   &filename,
+                            double               mesh_size  = 0,
+                            const GeoParameters &parameters = {});
+
+    /**
+     * The names of the ONELAB numbers "Parameters/<name>" that the .geo
+     * file @p filename declares (DefineConstant with Name
+     * "Parameters/<name>"), without the "Parameters/", sorted. The file is
+     * parsed, not meshed (unless it says "Mesh dim;" itself), with
+     * @p parameters set as read_gmsh_mesh() sets them, so that the checks
+     * a file makes of its parameters (Error() in the .geo) run; names
+     * among @p parameters that the file does not declare are not returned.
+     *
+     * @throws std::runtime_error naming the file if it cannot be read, is
+     * not a .geo, or gmsh stops on it (the message is gmsh's).
+     */
+    std::vector<std::string>
+    geo_parameter_names(const std::string   &filename,
+                        const GeoParameters &parameters = {});
 
     /**
      * A mesh of a cylinder made through the gmsh API: the base disk is

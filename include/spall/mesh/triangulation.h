@@ -68,6 +68,17 @@ namespace Spall
     void create_triangulation(const std::string               &filename,
                               double                           mesh_size,
                               dealii::Triangulation<dim, dim> &tria);
+
+    /**
+     * create_triangulation(read_gmsh_mesh<dim>(filename, mesh_size,
+     * parameters), tria): as above, with the ONELAB numbers @p parameters
+     * set on a .geo (see read_gmsh_mesh()).
+     */
+    template <int dim>
+    void create_triangulation(const std::string               &filename,
+                              double                           mesh_size,
+                              const GeoParameters             &parameters,
+                              dealii::Triangulation<dim, dim> &tria);
   } // namespace Mesh
 } // namespace Spall
 
