@@ -399,7 +399,9 @@ namespace Spall
     {
       check_face_quadrature_points(options.face_quadrature_points);
       const Mesh::GmshMesh mesh =
-        Mesh::read_gmsh_mesh<dim>(filename, options.mesh_size);
+        Mesh::read_gmsh_mesh<dim>(filename,
+                                  options.mesh_size,
+                                  options.geo_parameters);
       ParticleCloud<dim> cloud =
         build_cloud<dim>(mesh, options.face_quadrature_points, filename);
       std::ostringstream description;
@@ -407,6 +409,12 @@ namespace Spall
                   << filename << "'";
       if (mesh.mesh_size > 0)
         description << " meshed with size " << mesh.mesh_size << " m";
+      const char *separator = ", parameters ";
+      for (const auto &[name, value] : mesh.parameters)
+        {
+          description << separator << name << '=' << value;
+          separator = ", ";
+        }
       cloud.description = description.str();
       return cloud;
     }

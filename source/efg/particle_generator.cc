@@ -5,7 +5,10 @@
 #include <spall/efg/mesh_particles.h>
 #include <spall/efg/particle_generator.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -84,6 +87,18 @@ namespace Spall
                             dealii::Patterns::Double(0),
                             "Characteristic element size for meshing a .geo "
                             "file; 0 keeps the sizes of the file. Units: m.");
+          prm.declare_entry(
+            "Parameters",
+            "",
+            dealii::Patterns::Anything(),
+            "For a .geo file: ONELAB numbers set before it is meshed, as "
+            "'name=value, ...' (e.g. 'T=0.3, R=0.5'). Each sets "
+            "\"Parameters/<name>\", which the .geo must declare with "
+            "DefineConstant (meshes/README.md lists those of the shipped "
+            "meshes: the Hanchak slabs take T, R, a, qr, qz). Units: those "
+            "of the .geo (m for lengths in Spall's meshes; growth factors "
+            "have none). The mesh size h is Mesh size's, not set here. "
+            "Refused for a .msh file (it has nothing to set).");
         }
         prm.leave_subsection();
       }
@@ -114,6 +129,92 @@ namespace Spall
             throw InputError(path, "coordinates must be finite numbers");
         return values;
       }
+
+      std::string
+      trimmed(const std::string &s)
+      {
+        const auto first = s.find_first_not_of(" \t");
+        if (first == std::string::npos)
+          return "";
+        return s.substr(first, s.find_last_not_of(" \t") - first + 1);
+      }
+
+      bool
+      is_identifier(const std::string &name)
+      {
+        if (name.empty() ||
+            !(std::isalpha(static_cast<unsigned char>(name[0])) ||
+              name[0] == '_'))
+          return false;
+        for (const char c : name)
+          if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_')
+            return false;
+        return true;
+      }
+
+      /** Geometry/Mesh/Parameters: "name=value, ..." -> the numbers. */
+      Mesh::GeoParameters
+      parse_mesh_parameters(const std::string &text)
+      {
+        const std::string entry = "Geometry/Mesh/Parameters";
+        const std::string allowed =
+          "; expected 'name=value' pairs separated by commas, e.g. 'T=0.3, "
+          "R=0.5' (a name of letters, digits and '_' not starting with a "
+          "digit; a value a finite number)";
+        Mesh::GeoParameters parameters;
+        if (trimmed(text).empty())
+          return parameters;
+        std::vector<std::string> items;
+        std::string::size_type   start = 0;
+        while (true)
+          {
+            const auto comma = text.find(',', start);
+            items.push_back(trimmed(text.substr(start, comma - start)));
+            if (comma == std::string::npos)
+              break;
+            start = comma + 1;
+          }
+        for (const std::string &item : items)
+          {
+            const auto equals = item.find('=');
+            if (item.empty())
+              throw InputError(entry,
+                               "an empty item in '" + text + "'" + allowed);
+            if (equals == std::string::npos)
+              throw InputError(entry, "'" + item + "' has no '='" + allowed);
+            const std::string name  = trimmed(item.substr(0, equals));
+            const std::string value = trimmed(item.substr(equals + 1));
+            if (!is_identifier(name))
+              throw InputError(entry,
+                               "'" + name + "' in '" + item +
+                                 "' is not a parameter name" + allowed);
+            char        *end    = nullptr;
+            const double number = std::strtod(value.c_str(), &end);
+            if (value.empty() || end != value.c_str() + value.size() ||
+                !std::isfinite(number))
+              throw InputError(entry,
+                               "the value '" + value + "' of '" + name +
+                                 "' is not a finite number" + allowed);
+            if (!parameters.emplace(name, number).second)
+              throw InputError(entry,
+                               "'" + name +
+                                 "' is given twice; give each "
+                                 "parameter once");
+          }
+        return parameters;
+      }
+
+      bool
+      is_geo_file(const std::string &name)
+      {
+        for (const std::string suffix : {".geo", ".geo_unrolled"})
+          if (name.size() >= suffix.size() &&
+              name.compare(name.size() - suffix.size(),
+                           suffix.size(),
+                           suffix) == 0)
+            return true;
+        return false;
+      }
     } // namespace
 
 
@@ -133,25 +234,54 @@ namespace Spall
         if (!(spacing > 0))
           throw InputError("Geometry/Particle spacing",
                            "the particle spacing must be positive");
+        // Only the Region's own entries are read: the Box defaults have
+        // three coordinates, which a 2D scene with another Region must not
+        // have to override.
         prm.enter_subsection("Box");
-        lower_corner =
-          get_point(prm, "Lower corner", "Geometry/Box/Lower corner", dim);
-        upper_corner =
-          get_point(prm, "Upper corner", "Geometry/Box/Upper corner", dim);
+        lower_corner.clear();
+        upper_corner.clear();
+        if (region == Region::box)
+          {
+            lower_corner =
+              get_point(prm, "Lower corner", "Geometry/Box/Lower corner", dim);
+            upper_corner =
+              get_point(prm, "Upper corner", "Geometry/Box/Upper corner", dim);
+          }
         prm.leave_subsection();
         prm.enter_subsection("Cylinder");
-        base_center =
-          get_point(prm, "Base center", "Geometry/Cylinder/Base center", 3);
+        base_center.clear();
+        if (region == Region::cylinder)
+          base_center =
+            get_point(prm, "Base center", "Geometry/Cylinder/Base center", 3);
         axis   = prm.get("Axis") == "x" ? 0 : prm.get("Axis") == "y" ? 1 : 2;
         radius = prm.get_double("Radius");
         length = prm.get_double("Length");
         prm.leave_subsection();
         prm.enter_subsection("Mesh");
-        mesh_file = prm.get("File name");
-        mesh_size = prm.get_double("Mesh size");
+        mesh_file       = prm.get("File name");
+        mesh_size       = prm.get_double("Mesh size");
+        mesh_parameters = parse_mesh_parameters(prm.get("Parameters"));
         prm.leave_subsection();
       }
       prm.leave_subsection();
+
+      // A mesh given for another Region would be ignored without a word
+      // (issue 14: the default box ran instead).
+      if (region != Region::mesh)
+        {
+          const std::string why =
+            " while Geometry/Region = " +
+            std::string(region == Region::box ? "box" : "cylinder") +
+            ", which does not use it; set Region = mesh to use the mesh, "
+            "or leave the entry empty";
+          if (!mesh_file.empty())
+            throw InputError("Geometry/Mesh/File name",
+                             "a mesh file ('" + mesh_file + "') is given" +
+                               why);
+          if (!mesh_parameters.empty())
+            throw InputError("Geometry/Mesh/Parameters",
+                             "mesh parameters are given" + why);
+        }
 
       if (region == Region::box)
         for (unsigned int d = 0; d < dim; ++d)
@@ -192,7 +322,68 @@ namespace Spall
                              "cannot open the mesh file '" + mesh_file +
                                "' (looked beside the scene file and in the "
                                "working directory)");
+          if (!mesh_parameters.empty())
+            check_mesh_parameters();
         }
+    }
+
+
+
+    void
+    GeometryParameters::check_mesh_parameters() const
+    {
+      const std::string entry = "Geometry/Mesh/Parameters";
+      if (!is_geo_file(mesh_file))
+        throw InputError(entry,
+                         "'" + mesh_file +
+                           "' is a mesh, which has no parameters to set: "
+                           "Parameters apply to a .geo file only; leave "
+                           "the entry empty");
+      if (mesh_parameters.count("h"))
+        throw InputError(entry,
+                         "'h' is the mesh size: set it with "
+                         "Geometry/Mesh/Mesh size, not here");
+      // Parsed with the parameters set, so that the file's own checks of
+      // their values (gmsh's Error()) are reported against this entry.
+      std::vector<std::string> declared;
+      try
+        {
+          declared = Mesh::geo_parameter_names(mesh_file, mesh_parameters);
+        }
+      catch (const std::exception &e)
+        {
+          const std::string what = e.what();
+          const auto        gmsh = what.find("gmsh: ");
+          throw InputError(entry,
+                           "'" + mesh_file + "' does not take them: " +
+                             (gmsh != std::string::npos ? what.substr(gmsh)
+                                                        : what));
+        }
+      for (const auto &parameter : mesh_parameters)
+        if (!std::binary_search(declared.begin(),
+                                declared.end(),
+                                parameter.first))
+          {
+            std::string list;
+            bool        has_h = false;
+            for (const std::string &name : declared)
+              if (name != "h")
+                list += (list.empty() ? "" : ", ") + name;
+              else
+                has_h = true;
+            throw InputError(entry,
+                             "'" + parameter.first +
+                               "' is not a parameter "
+                               "of '" +
+                               mesh_file +
+                               "' (no DefineConstant with Name "
+                               "\"Parameters/" +
+                               parameter.first +
+                               "\"); the parameters it declares" +
+                               (has_h ? " besides the mesh size h" : "") +
+                               " are: " +
+                               (list.empty() ? std::string("none") : list));
+          }
     }
 
 
@@ -251,6 +442,7 @@ namespace Spall
             {
               MeshParticleOptions options;
               options.mesh_size              = geometry.mesh_size;
+              options.geo_parameters         = geometry.mesh_parameters;
               options.face_quadrature_points = face_quadrature_points;
               try
                 {

@@ -179,6 +179,7 @@ namespace Spall
           {
             Mesh::create_triangulation<dim>(geometry.mesh_file,
                                             geometry.mesh_size,
+                                            geometry.mesh_parameters,
                                             mesh);
           }
         catch (const InputError &)

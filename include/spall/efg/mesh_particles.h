@@ -4,6 +4,7 @@
 #include <deal.II/base/point.h>
 
 #include <spall/efg/particle_cloud.h>
+#include <spall/mesh/gmsh_mesh.h>
 
 #include <string>
 
@@ -25,6 +26,13 @@ namespace Spall
        * If <= 0, the file's own sizes are used. Ignored for .msh input.
        */
       double mesh_size = 0;
+
+      /**
+       * For .geo input only: ONELAB numbers "Parameters/<name>" set before
+       * the file is parsed (Mesh::read_gmsh_mesh(), which refuses names
+       * the file does not declare).
+       */
+      Mesh::GeoParameters geo_parameters;
 
       /**
        * Gauss points per face direction on each cell face: 1 or 2. Edges

@@ -6,6 +6,7 @@
 
 #include <spall/base/idealization.h>
 #include <spall/efg/particle_cloud.h>
+#include <spall/mesh/gmsh_mesh.h>
 
 #include <string>
 #include <vector>
@@ -31,6 +32,8 @@ namespace Spall
       double              radius = 0, length = 0;
       std::string         mesh_file;
       double              mesh_size = 0;
+      /** Geometry/Mesh/Parameters: ONELAB numbers set on a .geo. */
+      Mesh::GeoParameters mesh_parameters;
 
       static void declare_parameters(dealii::ParameterHandler &prm);
 
@@ -38,10 +41,20 @@ namespace Spall
        * Read and check the entries for a model of dimension @p dim. A
        * relative mesh file name is taken relative to @p scene_directory
        * when the file exists there, else relative to the working directory.
+       * The entries of a region are checked only when it is the Region; a
+       * mesh file name or mesh parameters given with another Region are
+       * refused (they would be ignored). The names in Mesh/Parameters are
+       * checked against those the .geo declares (the file is parsed, not
+       * meshed).
        */
       void parse_parameters(dealii::ParameterHandler &prm,
                             const unsigned int        dim,
                             const std::string        &scene_directory);
+
+    private:
+      /** Mesh/Parameters against the .geo: a .geo, no "h", each name one
+       * the file declares. */
+      void check_mesh_parameters() const;
     };
 
     /**
