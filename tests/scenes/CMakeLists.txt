@@ -148,6 +148,80 @@ spall_bad_scene(bad_expression 26
   [=[: Boundary conditions/Prescribed velocity/Function expression: ]=]
   [=[Missing parenthesis in .* at position 26. expressions use muparser syntax]=])
 
+# Geometry/Mesh (issue 14's silent traps, and Geometry/Mesh/Parameters): a
+# mesh file given with Region = box is refused, not ignored ...
+spall_bad_scene(mesh_file_region_box 7
+  [=[: Geometry/Mesh/File name: ]=]
+  [=[a mesh file \('slab\.msh'\) is given while Geometry/Region = box, which does not use it. set Region = mesh to use the mesh, or leave the entry empty$]=]
+  --validate)
+# ... and a 2D scene with Region = mesh needs no Box entries (their defaults
+# have three coordinates): valid.
+spall_cli_test(mesh_2d_without_box
+  --copy ${SPALL}/good/mesh_2d.prm --copy ${CMAKE_SOURCE_DIR}/meshes/bar-2d.geo
+  --stdout [=[EFG: 160 particles, .*volume 0\.016 m\^3]=]
+  --stdout [=[^mesh_2d\.prm: valid$]=]
+  --no-output mesh-2d-output
+  -- ${BIN} --validate mesh_2d.prm)
+# Geometry/Mesh/Parameters: each error names the entry and its line; the
+# scenes name the shipped axisymmetric slab, copied beside them.
+function(spall_bad_mesh_parameters name allowed)
+  spall_cli_test(${name} --copy ${SPALL}/bad/${name}.prm
+    --copy ${CMAKE_SOURCE_DIR}/meshes/hanchak-slab-axisymmetric.geo
+    --copy ${CMAKE_SOURCE_DIR}/tests/mesh/data/sheared_block_v4.msh
+    --exit 1
+    --stderr "^spall: error: ${name}\\.prm:[0-9]+: Geometry/Mesh/Parameters: "
+    --stderr "${allowed}"
+    --no-output ${name}-output
+    -- ${BIN} --validate ${name}.prm)
+endfunction()
+spall_bad_mesh_parameters(mesh_parameters_unknown
+  [=[:10: .*'t' is not a parameter of 'hanchak-slab-axisymmetric\.geo' \(no DefineConstant with Name "Parameters/t"\). the parameters it declares besides the mesh size h are: R, T, a, qr, qz$]=])
+spall_bad_mesh_parameters(mesh_parameters_malformed
+  [=[:10: .*'R' has no '='. expected 'name=value' pairs separated by commas, e\.g\. 'T=0\.3, R=0\.5']=])
+spall_bad_mesh_parameters(mesh_parameters_h
+  [=[:10: .*'h' is the mesh size: set it with Geometry/Mesh/Mesh size, not here$]=])
+spall_bad_mesh_parameters(mesh_parameters_value
+  [=[:10: .*Parameters/qr, qz: the growth factors must be >= 1, got qr = 1\.12, qz = 0\.5]=])
+spall_bad_mesh_parameters(mesh_parameters_msh
+  [=[:8: .*'sheared_block_v4\.msh' is a mesh, which has no parameters to set: Parameters apply to a \.geo file only. leave the entry empty$]=])
+# The parameters reach the mesh: the axisymmetric slab at T = 0.3 m instead
+# of 0.178 m has 0.3 / 0.178 times the volume (pi R^2 T = 0.0877 against
+# 0.0520 m^3), and 30 instead of 18 uniform layers of 1 cm.
+spall_cli_test(mesh_parameters_thickness_default
+  --stdout [=[EFG: 558 particles, .*volume 0\.052 m\^3]=]
+  -- ${BIN} --validate --set "Geometry/Mesh/Mesh size=0.01"
+     ${CMAKE_SOURCE_DIR}/parameter_files/hanchak-48MPa-axisymmetric-efg.prm)
+spall_cli_test(mesh_parameters_thickness_0.3
+  --stdout [=[EFG: 930 particles, .*volume 0\.0877 m\^3]=]
+  -- ${BIN} --validate --set "Geometry/Mesh/Mesh size=0.01"
+     --set "Geometry/Mesh/Parameters=qr=1, qz=1, T=0.3"
+     ${CMAKE_SOURCE_DIR}/parameter_files/hanchak-48MPa-axisymmetric-efg.prm)
+
+# Every shipped Hanchak scene (48 and 140 MPa) is valid: the whole set-up,
+# the stable step included, and it says what it holds. The axisymmetric
+# ones as shipped (seconds); the 3D quarter ones at 1 cm (seconds; every
+# entry but the size is theirs), and as shipped under the label "long"
+# (about a minute each on the project's machine, more when it is loaded).
+file(GLOB SPALL_HANCHAK_SCENES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/parameter_files/hanchak-*MPa-*.prm)
+foreach(scene ${SPALL_HANCHAK_SCENES})
+  get_filename_component(scene_name ${scene} NAME_WE)
+  set(size)
+  if(scene_name MATCHES "-3d-")
+    set(size --set "Geometry/Mesh/Mesh size=0.01")
+    spall_cli_test(validate_${scene_name}_as_shipped
+      --stdout [=[(EFG|FE): [0-9]+ ]=]
+      --stdout "${scene_name}\\.prm: valid$"
+      -- ${BIN} --validate ${scene})
+    set_tests_properties(cli/validate_${scene_name}_as_shipped PROPERTIES
+      LABELS "cli;long" TIMEOUT 900)
+  endif()
+  spall_cli_test(validate_${scene_name}
+    --stdout [=[(EFG|FE): [0-9]+ ]=]
+    --stdout "${scene_name}\\.prm: valid$"
+    -- ${BIN} --validate ${size} ${scene})
+endforeach()
+
 # Bad command lines: a plain run of the good scene must write nothing either.
 spall_cli_test(set_undeclared
   --copy ${SPALL}/good/small_box.prm --exit 1
