@@ -10,6 +10,7 @@
 #include <spall/material/interface.h>
 #include <spall/output/output_parameters.h>
 #include <spall/scene/scene.h>
+#include <spall/scene/sweep_parameters.h>
 #include <spall/time/time_parameters.h>
 
 #include <algorithm>
@@ -467,6 +468,7 @@ namespace Spall
     Constraints::BoundaryConditionParameters::declare_parameters(prm);
     Time::Parameters::declare_parameters(prm);
     Output::Parameters::declare_parameters(prm);
+    SweepParameters::declare_parameters(prm);
   }
 
 
