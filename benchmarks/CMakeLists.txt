@@ -69,3 +69,9 @@ spall_benchmark(coupled_cost_agreement coupled_cost "${SPALL_PLOT_PYTHON}"
   --repeat 1 --threads 1 --agree 0.025,0.03 --output .)
 set_tests_properties(benchmarks/coupled_cost_agreement PROPERTIES
   LABELS long TIMEOUT 1800)
+
+# The Hanchak perforation (axisymmetric): resolution and coupled against
+# pure EFG are run by hand (doc/validation.md); the smoke run keeps the
+# script alive.
+spall_benchmark(hanchak_perforation hanchak_perforation ${Python3_EXECUTABLE}
+  --smoke --markdown hanchak_perforation.md)
