@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -215,18 +216,19 @@ namespace Spall
 
     namespace
     {
-      /** The shortest decimal text of @p v that reads back to it. */
+      /**
+       * The shortest fixed-point text of @p v that reads back to it ("350",
+       * not "3.5e+02": it names directories).
+       */
       std::string
       shortest(const double v)
       {
-        for (int digits = 1; digits <= 17; ++digits)
-          {
-            char buffer[40];
-            std::snprintf(buffer, sizeof(buffer), "%.*g", digits, v);
-            if (std::strtod(buffer, nullptr) == v)
-              return buffer;
-          }
-        return std::to_string(v);
+        char       buffer[400];
+        const auto result = std::to_chars(buffer,
+                                          buffer + sizeof(buffer),
+                                          v,
+                                          std::chars_format::fixed);
+        return std::string(buffer, result.ptr);
       }
 
 
