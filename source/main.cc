@@ -379,6 +379,36 @@ error.
 
 
   /**
+   * The arguments of the study driver @p name ("compare", "sweep") after
+   * its name, into @p arguments: -1 to go on, or the exit status (0 after
+   * --help, 1 after an input error, which is printed).
+   */
+  int
+  parse_driver_arguments(const std::vector<std::string> &args,
+                         const std::string              &name,
+                         CommandArguments               &arguments)
+  {
+    try
+      {
+        arguments = parse_arguments(
+          args,
+          {" of " + name,
+           "scene file",
+           true,
+           name + " needs a scene file: spall " + name + " SCENE.prm"},
+          [](const std::string &, CommandArguments &) { return false; });
+        return arguments.done ? 0 : -1;
+      }
+    catch (const Spall::InputError &e)
+      {
+        std::cerr << "spall: error: " << e.what() << "\n";
+        return 1;
+      }
+  }
+
+
+
+  /**
    * `spall compare [--set ...] [--threads N] SCENE.prm`: the arguments
    * after "compare" are @p args; @p argc and @p argv are for MPI.
    */
@@ -386,23 +416,9 @@ error.
   compare(const std::vector<std::string> &args, int &argc, char **&argv)
   {
     CommandArguments arguments;
-    try
-      {
-        arguments = parse_arguments(
-          args,
-          {" of compare",
-           "scene file",
-           true,
-           "compare needs a scene file: spall compare SCENE.prm"},
-          [](const std::string &, CommandArguments &) { return false; });
-        if (arguments.done)
-          return 0;
-      }
-    catch (const Spall::InputError &e)
-      {
-        std::cerr << "spall: error: " << e.what() << "\n";
-        return 1;
-      }
+    if (const int status = parse_driver_arguments(args, "compare", arguments);
+        status >= 0)
+      return status;
 
     dealii::Utilities::MPI::MPI_InitFinalize mpi(
       argc, argv, dealii::numbers::invalid_unsigned_int);
@@ -437,25 +453,9 @@ error.
   sweep(const std::vector<std::string> &args, int &argc, char **&argv)
   {
     CommandArguments arguments;
-    try
-      {
-        arguments =
-          parse_arguments(args,
-                          {" of sweep",
-                           "scene file",
-                           true,
-                           "sweep needs a scene file: spall sweep SCENE.prm"},
-                          [](const std::string &, CommandArguments &) {
-                            return false;
-                          });
-        if (arguments.done)
-          return 0;
-      }
-    catch (const Spall::InputError &e)
-      {
-        std::cerr << "spall: error: " << e.what() << "\n";
-        return 1;
-      }
+    if (const int status = parse_driver_arguments(args, "sweep", arguments);
+        status >= 0)
+      return status;
 
     dealii::Utilities::MPI::MPI_InitFinalize mpi(
       argc, argv, dealii::numbers::invalid_unsigned_int);
