@@ -50,6 +50,46 @@ namespace Spall
 
     template <int dim>
     void
+    VelocityConstraints<dim>::replace_entries(
+      const unsigned int             r,
+      const index_type               first,
+      const index_type               end,
+      const std::vector<index_type> &nodes,
+      const std::vector<double>     &coefficients)
+    {
+      AssertIndexRange(r, rows.size());
+      AssertDimension(nodes.size(), coefficients.size());
+      Row                    &row = rows[r];
+      std::vector<index_type> n;
+      std::vector<double>     c;
+      for (std::size_t k = 0; k < row.node.size(); ++k)
+        if (row.node[k] < first || row.node[k] >= end)
+          {
+            n.push_back(row.node[k]);
+            c.push_back(row.coefficient[k]);
+          }
+      n.insert(n.end(), nodes.begin(), nodes.end());
+      c.insert(c.end(), coefficients.begin(), coefficients.end());
+      row.node        = std::move(n);
+      row.coefficient = std::move(c);
+    }
+
+
+
+    template <int dim>
+    void
+    VelocityConstraints<dim>::refactorize()
+    {
+      std::vector<double> mass(inverse_mass.size());
+      for (std::size_t i = 0; i < mass.size(); ++i)
+        mass[i] = 1.0 / inverse_mass[i];
+      initialize(mass);
+    }
+
+
+
+    template <int dim>
+    void
     VelocityConstraints<dim>::initialize(const std::vector<double> &mass)
     {
       inverse_mass.resize(mass.size());

@@ -470,6 +470,108 @@ namespace Spall
       {
         throw InputError("Boundary conditions", e.what());
       }
+
+    // Which constraints hold which particle, for fracture.
+    if (fracture)
+      {
+        const unsigned int                     n = n_particles();
+        std::vector<std::vector<unsigned int>> of(n);
+        for (unsigned int r = 0; r < velocity_constraints.n_constraints(); ++r)
+          for (const index_type J : velocity_constraints.row(r).node)
+            if (J >= n_fe_nodes && J < n_fe_nodes + n)
+              of[J - n_fe_nodes].push_back(r);
+        constraint_row_start.assign(1, 0);
+        for (auto &rows : of)
+          {
+            std::sort(rows.begin(), rows.end());
+            rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+            constraint_row.insert(constraint_row.end(),
+                                  rows.begin(),
+                                  rows.end());
+            constraint_row_start.push_back(constraint_row.size());
+          }
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  Model<dim>::update_constraint_rows(const std::vector<unsigned int> &changed)
+  {
+    std::vector<unsigned int> rows;
+    for (const unsigned int i : changed)
+      rows.insert(rows.end(),
+                  constraint_row.begin() + constraint_row_start[i],
+                  constraint_row.begin() + constraint_row_start[i + 1]);
+    if (rows.empty())
+      return;
+    std::sort(rows.begin(), rows.end());
+    rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+    // Each row's particle part is sum_J N_J(y) v_J at its location y, with
+    // the sign it has in the row (+ for a boundary condition, - for a tie);
+    // the nearest particle that is not released is the fallback owner (a
+    // tie must not hold the far field to a fragment).
+    const index_type first = n_fe_nodes, end = n_fe_nodes + n_particles();
+    const auto      &X = particle_domain->particles().position;
+    std::vector<dealii::Point<dim>> y;
+    std::vector<unsigned int>       owner;
+    std::vector<double>             sign;
+    for (const unsigned int r : rows)
+      {
+        const auto  &row     = velocity_constraints.row(r);
+        double       sum     = 0;
+        double       nearest = std::numeric_limits<double>::max();
+        unsigned int own     = 0;
+        for (std::size_t k = 0; k < row.node.size(); ++k)
+          if (row.node[k] >= first && row.node[k] < end)
+            {
+              sum += row.coefficient[k];
+              const unsigned int J = row.node[k] - first;
+              const double       d = X[J].distance_square(row.location) +
+                               (particle_domain->is_released(J) ? 1e300 : 0);
+              if (d < nearest)
+                {
+                  nearest = d;
+                  own     = J;
+                }
+            }
+        y.push_back(row.location);
+        owner.push_back(own);
+        sign.push_back(sum < 0 ? -1.0 : 1.0);
+      }
+    const EFG::CSRRows<double> values =
+      particle_domain->shape_values_at(y, owner, fracture->visibility());
+    for (unsigned int k = 0; k < rows.size(); ++k)
+      {
+        std::vector<index_type> nodes;
+        std::vector<double>     coefficients;
+        for (unsigned int j = values.start[k]; j < values.start[k + 1]; ++j)
+          {
+            nodes.push_back(first + values.node[j]);
+            coefficients.push_back(sign[k] * values.coefficient[j]);
+          }
+        velocity_constraints.replace_entries(
+          rows[k], first, end, nodes, coefficients);
+      }
+    velocity_constraints.refactorize();
+    // The rows may now hold other particles: index them too.
+    std::vector<std::vector<unsigned int>> of(n_particles());
+    for (unsigned int i = 0; i < n_particles(); ++i)
+      of[i].assign(constraint_row.begin() + constraint_row_start[i],
+                   constraint_row.begin() + constraint_row_start[i + 1]);
+    for (unsigned int k = 0; k < rows.size(); ++k)
+      for (unsigned int j = values.start[k]; j < values.start[k + 1]; ++j)
+        of[values.node[j]].push_back(rows[k]);
+    constraint_row.clear();
+    constraint_row_start.assign(1, 0);
+    for (auto &list : of)
+      {
+        std::sort(list.begin(), list.end());
+        list.erase(std::unique(list.begin(), list.end()), list.end());
+        constraint_row.insert(constraint_row.end(), list.begin(), list.end());
+        constraint_row_start.push_back(constraint_row.size());
+      }
   }
 
 
@@ -547,7 +649,10 @@ namespace Spall
   Model<dim>::update_fracture()
   {
     const std::vector<unsigned int> changed = fracture->update(time);
-    if (!contact || changed.empty())
+    if (changed.empty())
+      return;
+    update_constraint_rows(changed);
+    if (!contact)
       return;
     // The contact points of the changed particles, with the shape
     // functions as cut by the cracks; released particles leave the

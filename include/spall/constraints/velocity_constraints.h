@@ -48,6 +48,21 @@ namespace Spall
        */
       void initialize(const std::vector<double> &mass);
 
+      /**
+       * Replace in constraint @p r the entries of the nodes in [@p first,
+       * @p end) by @p nodes with @p coefficients (all in that range): the
+       * particle part of a row whose shape functions fracture has changed.
+       * Call refactorize() after the last replacement.
+       */
+      void replace_entries(const unsigned int             r,
+                           const index_type               first,
+                           const index_type               end,
+                           const std::vector<index_type> &nodes,
+                           const std::vector<double>     &coefficients);
+
+      /** initialize() again with the masses it was given. */
+      void refactorize();
+
       /** Number of constraints. */
       unsigned int
       n_constraints() const

@@ -285,6 +285,8 @@ namespace Spall
     /** cracks-NNNNN.vtu in @p directory; returns its name. */
     std::string write_cracks(const std::string &directory,
                              const unsigned int number) const;
+    /** The particle parts of the constraints of the changed particles. */
+    void update_constraint_rows(const std::vector<unsigned int> &changed);
     /**
      * After a force call: fracture's releases and cracks, and the contact
      * points of the particles whose shape functions changed.
@@ -309,6 +311,12 @@ namespace Spall
      */
     std::vector<unsigned int> contact_point_start;
     std::vector<unsigned int> contact_point;
+    /**
+     * With fracture: the velocity constraints that hold each particle
+     * (CSR over the particles), whose rows change with its shape functions.
+     */
+    std::vector<unsigned int> constraint_row_start;
+    std::vector<unsigned int> constraint_row;
     /** Time of the last force call (for the crack records). Units: s. */
     double time = 0;
     /** The projectile's velocity, for a prescribed path. */
