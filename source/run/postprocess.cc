@@ -268,7 +268,8 @@ namespace Spall
     summary.set("material_model", material_name);
     summary.set("active_effects", effects.active());
     summary.set("n_particles", model->n_particles());
-    summary.set("n_fe_cells", static_cast<double>(model->n_fe_cells()));
+    summary.set("n_fe_cells",
+                static_cast<unsigned long long>(model->n_fe_cells()));
     summary.set("n_band_cells", model->n_band_cells());
     summary.set("n_constraints",
                 static_cast<unsigned int>(dealii::Utilities::MPI::sum(
