@@ -70,7 +70,9 @@ namespace Spall
           prm.declare_entry("Function expression",
                             "0",
                             dealii::Patterns::Anything(),
-                            "Pressure as an expression of time t. Units: "
+                            "Pressure as an expression of time t only (x, "
+                            "y and z are refused: the pressure is applied "
+                            "uniformly over the pressure boundaries). Units: "
                             "Pa.");
           prm.declare_entry("Function constants",
                             "",
@@ -167,12 +169,17 @@ namespace Spall
                     const unsigned int n_components,
                     const bool         time_dependent,
                     const std::string &entry,
-                    const std::string &constants_entry)
+                    const std::string &constants_entry,
+                    const bool         time_only = false)
       {
-        const std::string variables =
-          dealii::FunctionParser<dim>::default_variable_names() +
-          (time_dependent ? ",t" : "");
-        auto function =
+        // A function of t only (the pressure, applied as one resultant per
+        // boundary) gets a coordinate name no one writes, so that x, y or z
+        // is refused instead of silently evaluated at 0.
+        const std::string space =
+          time_only ? std::string("spall_no_coordinate")
+                    : dealii::FunctionParser<dim>::default_variable_names();
+        const std::string variables = space + (time_dependent ? ",t" : "");
+        auto              function =
           std::make_unique<dealii::FunctionParser<dim>>(n_components);
         const auto parts =
           dealii::Utilities::split_string_list(expression, ';');
@@ -219,9 +226,13 @@ namespace Spall
               message = dealii::Utilities::trim(m[1].str()) + " in '" +
                         dealii::Utilities::trim(m[2].str()) + "' at position " +
                         m[3].str();
-            std::string names = variables;
+            std::string names = time_only ? std::string("t") : variables;
             for (const auto &c : all_constants)
               names += "," + c.first;
+            if (time_only)
+              names += " (a function of time only: x, y and z are not "
+                       "available; a pressure that varies over a face needs "
+                       "several boundary ids)";
             throw InputError(entry,
                              "cannot parse the expression '" + expression +
                                "'" +
@@ -324,7 +335,8 @@ namespace Spall
                            1,
                            true,
                            bc + "Pressure/Function expression",
-                           bc + "Pressure/Function constants");
+                           bc + "Pressure/Function constants",
+                           true);
       initial_velocity_function =
         make_function<dim>(p.initial_velocity_expression,
                            p.initial_velocity_constants,

@@ -148,6 +148,10 @@ spall_bad_scene(duplicate_boundary_id 24
 spall_bad_scene(bad_expression 26
   [=[: Boundary conditions/Prescribed velocity/Function expression: ]=]
   [=[Missing parenthesis in .* at position 26. expressions use muparser syntax]=])
+# Issue 14: a pressure of x is refused, not evaluated at x = 0.
+spall_bad_scene(pressure_of_x 28
+  [=[: Boundary conditions/Pressure/Function expression: ]=]
+  [=[in the names t,P,e,pi \(a function of time only: x, y and z are not available]=])
 
 # Geometry/Mesh (issue 14's silent traps, and Geometry/Mesh/Parameters): a
 # mesh file given with Region = box is refused, not ignored ...
