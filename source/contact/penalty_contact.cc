@@ -86,6 +86,8 @@ namespace Spall
       : body(projectile)
       , factor(parameters.penalty_factor)
       , mu(parameters.friction)
+      , damping(parameters.contact_damping)
+      , axial_only(parameters.axisymmetric)
 
       , points(std::move(target))
       , projectile_node(projectile_node)
@@ -158,13 +160,25 @@ namespace Spall
           ++n_in_contact;
           const double k = factor * points.mass[p] / (dt_penalty * dt_penalty);
           dealii::Tensor<1, dim> f = (k * -d) * n;
-          if (mu > 0)
+          dealii::Tensor<1, dim> v_rel;
+          if (mu > 0 || damping > 0)
             {
               dealii::Tensor<1, dim> v_point;
               for (unsigned int j = points.start[p]; j < points.start[p + 1];
                    ++j)
                 v_point += points.coefficient[j] * v[points.node[j]];
-              const dealii::Tensor<1, dim> v_rel = v_point - v_projectile;
+              v_rel = v_point - v_projectile;
+            }
+          if (damping > 0)
+            {
+              // c = 2 zeta sqrt(k m) on the normal approach speed (v_rel n
+              // < 0 when the point moves into the projectile); the normal
+              // force stays a push.
+              const double c = 2 * damping * std::sqrt(k * points.mass[p]);
+              f              = std::max(0.0, k * -d - c * (v_rel * n)) * n;
+            }
+          if (mu > 0)
+            {
               const dealii::Tensor<1, dim> v_t   = v_rel - (v_rel * n) * n;
               const double                 speed = v_t.norm();
               if (speed > 0)
@@ -181,6 +195,10 @@ namespace Spall
             add(points.node[j], points.coefficient[j] * f);
           resultant -= f;
         }
+      // Axisymmetric: the target points are rings around the axis, whose
+      // radial forces on the projectile cancel; only the axial part acts.
+      if (axial_only)
+        resultant = (resultant * body.axis()) * body.axis();
       if (n_in_contact > 0)
         add(projectile_node, resultant);
 

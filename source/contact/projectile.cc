@@ -101,6 +101,19 @@ namespace Spall
           "mass, so their springs add up to one. Larger is stiffer (less "
           "interpenetration). Dimensionless.");
         prm.declare_entry(
+          "Contact damping",
+          "0",
+          dealii::Patterns::Double(0, 1),
+          "Viscous damping of the normal contact, as a fraction of the "
+          "critical damping 2 sqrt(k m) of each target point's penalty "
+          "spring: 0 is an elastic contact (a free point rebounds from the "
+          "projectile at twice their relative speed: right for the rebound "
+          "of a sphere), 1 a perfectly plastic one (the point is pushed "
+          "ahead at the projectile's speed instead of bouncing off it, as "
+          "the crushed material in front of a penetrator is). The normal "
+          "force never pulls. The damping's work is part of the contact "
+          "energy. Dimensionless, in [0, 1].");
+        prm.declare_entry(
           "Friction coefficient",
           "0",
           dealii::Patterns::Double(0),
@@ -167,6 +180,7 @@ namespace Spall
       yaw                        = prm.get_double("Yaw");
       prescribed_path            = prm.get_bool("Prescribed path");
       penalty_factor             = prm.get_double("Penalty factor");
+      contact_damping            = prm.get_double("Contact damping");
       friction = friction_on ? prm.get_double("Friction coefficient") : 0.0;
       prm.leave_subsection();
       this->axisymmetric = axisymmetric;

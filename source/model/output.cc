@@ -42,7 +42,12 @@ namespace Spall
                                               velocity.data()),
                          0);
     if (!particle_domain || !particles)
-      return files;
+      {
+        // The projectile's outline, the part after the others.
+        if (contact)
+          files.emplace_back(write_projectile(directory, number), files.size());
+        return files;
+      }
 
     copy_particle_slices();
     const auto         &sub = *particle_domain;
@@ -103,9 +108,98 @@ namespace Spall
                                   fields);
     // Part 1 beside an FE part 0, part 0 alone.
     files.emplace_back(name.str(), fe_domain ? 1 : 0);
+    unsigned int part = fe_domain ? 2 : 1;
     if (fracture)
-      files.emplace_back(write_cracks(directory, number), fe_domain ? 2 : 1);
+      files.emplace_back(write_cracks(directory, number), part++);
+    if (contact)
+      files.emplace_back(write_projectile(directory, number), part++);
     return files;
+  }
+
+
+
+  template <int dim>
+  std::string
+  Model<dim>::write_projectile(const std::string &directory,
+                               const unsigned int number) const
+  {
+    // The outline of the rigid projectile at its current position: in 2D
+    // its profile on both sides of the axis (a closed polyline of
+    // segments), in 3D rings of 16 segments at stations along the axis and
+    // 8 generators.
+    const auto                         &body  = contact->projectile();
+    const auto                         &shape = body.shape();
+    const dealii::Point<dim>            tip   = contact->tip(displacement);
+    const dealii::Tensor<1, dim>        e     = body.axis();
+    std::vector<dealii::Tensor<1, dim>> radial;
+    if (dim == 2)
+      {
+        dealii::Tensor<1, dim> p;
+        p[0]   = -e[1];
+        p[1]   = e[0];
+        radial = {p, -p};
+      }
+    else
+      {
+        dealii::Tensor<1, dim> a;
+        a[std::abs(e[0]) < 0.9 ? 0 : 1] = 1;
+        a -= (a * e) * e;
+        a /= a.norm();
+        dealii::Tensor<1, dim> b;
+        b[0] = e[1] * a[2] - e[2] * a[1];
+        b[1] = e[2] * a[0] - e[0] * a[2];
+        b[2] = e[0] * a[1] - e[1] * a[0];
+        for (unsigned int k = 0; k < 16; ++k)
+          radial.push_back(std::cos(k * M_PI / 8) * a +
+                           std::sin(k * M_PI / 8) * b);
+      }
+    // Stations along the axis: dense on the nose, then the shank.
+    std::vector<double> zeta;
+    const double        nose = shape.nose_length(), length = shape.length();
+    for (unsigned int k = 0; k <= 16; ++k)
+      zeta.push_back(nose * k / 16.0);
+    for (unsigned int k = 1; k <= 8; ++k)
+      zeta.push_back(nose + (length - nose) * k / 8.0);
+    std::vector<std::array<double, 3>>     points;
+    std::vector<std::vector<unsigned int>> cells;
+    auto point = [&](const double z, const dealii::Tensor<1, dim> &r) {
+      const dealii::Point<dim> x =
+        tip - z * e + shape.radius(std::min(z, length * (1 - 1e-12))) * r;
+      std::array<double, 3> p = {{0, 0, 0}};
+      for (unsigned int d = 0; d < dim; ++d)
+        p[d] = x[d];
+      points.push_back(p);
+      return static_cast<unsigned int>(points.size() - 1);
+    };
+    // Generators (in 3D every second radial direction).
+    for (unsigned int g = 0; g < radial.size(); g += (dim == 2 ? 1 : 2))
+      {
+        unsigned int previous = point(0, radial[g]);
+        for (std::size_t k = 1; k < zeta.size(); ++k)
+          {
+            const unsigned int next = point(zeta[k], radial[g]);
+            cells.push_back({previous, next});
+            previous = next;
+          }
+      }
+    // Rings (3D) or the base (2D).
+    if (dim == 2)
+      cells.push_back({point(length * (1 - 1e-12), radial[0]),
+                       point(length * (1 - 1e-12), radial[1])});
+    else
+      for (std::size_t k = 4; k < zeta.size(); k += 4)
+        {
+          std::vector<unsigned int> ring;
+          for (const auto &r : radial)
+            ring.push_back(point(zeta[k], r));
+          for (std::size_t j = 0; j < ring.size(); ++j)
+            cells.push_back({ring[j], ring[(j + 1) % ring.size()]});
+        }
+    std::ostringstream name;
+    name << "projectile-" << std::setw(5) << std::setfill('0') << number
+         << ".vtu";
+    Output::write_polygons_vtu(directory + "/" + name.str(), points, cells, {});
+    return name.str();
   }
 
 
@@ -218,7 +312,9 @@ namespace Spall
                            const bool);                     \
   template void        Model<dim>::write_crack_table(const std::string &) const; \
   template std::string Model<dim>::write_cracks(const std::string &,             \
-                                                const unsigned int) const;
+                                                const unsigned int) const;       \
+  template std::string Model<dim>::write_projectile(const std::string &,         \
+                                                    const unsigned int) const;
   SPALL_INSTANTIATE(INSTANTIATE)
 #undef INSTANTIATE
 } // namespace Spall

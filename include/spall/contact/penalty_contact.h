@@ -172,9 +172,13 @@ namespace Spall
       const Projectile<dim> body;
       const double          factor;
       const double          mu;
-      TargetPoints<dim>     points;
-      const index_type      projectile_node;
-      const double          margin;
+      /** Normal damping, a fraction of critical. */
+      const double damping;
+      /** Axisymmetric: the projectile feels the axial force only. */
+      const bool        axial_only;
+      TargetPoints<dim> points;
+      const index_type  projectile_node;
+      const double      margin;
 
       /** Contact force of the last call on each node (only the nodes in
        * touched are non-zero). */

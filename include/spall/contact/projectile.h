@@ -34,6 +34,8 @@ namespace Spall
       bool                prescribed_path = false;
       double              penalty_factor  = 0.5;
       double              friction        = 0;
+      /** Normal damping, a fraction of critical (Contact damping). */
+      double contact_damping = 0;
       /** Whether the model is axisymmetric (the projectile's mass is then
        * its whole volume's; in plane strain, per metre of thickness). */
       bool axisymmetric = false;

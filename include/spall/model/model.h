@@ -282,6 +282,12 @@ namespace Spall
     void create_constraints();
     /** The particle slices of u and v into the EFG subdomain. */
     void copy_particle_slices();
+    /**
+     * projectile-NNNNN.vtu in @p directory, the projectile's outline at
+     * its current position (line segments); returns its name.
+     */
+    std::string write_projectile(const std::string &directory,
+                                 const unsigned int number) const;
     /** cracks-NNNNN.vtu in @p directory; returns its name. */
     std::string write_cracks(const std::string &directory,
                              const unsigned int number) const;
