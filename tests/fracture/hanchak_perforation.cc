@@ -25,8 +25,8 @@ TEST(HanchakPerforation, AxisymmetricCoupledAt434)
   ASSERT_EQ(result.status, "completed") << result.message;
   const auto s = SpallTest::read_csv(dir + "/statistics.csv");
 
-  const double v_s = s.at("projectile_velocity").front();
-  const double v_r = s.at("projectile_velocity").back();
+  const double v_s       = s.at("projectile_velocity").front();
+  const double v_r       = s.at("projectile_velocity").back();
   double       max_error = 0, max_speed = 0;
   for (const double e : s.at("energy_balance_error"))
     max_error = std::max(max_error, e);
@@ -47,7 +47,7 @@ TEST(HanchakPerforation, AxisymmetricCoupledAt434)
   EXPECT_GT(s.at("dissipated_energy").back(), 0);
 
   // The summary says the same.
-  std::ifstream summary(dir + "/summary.json");
+  std::ifstream     summary(dir + "/summary.json");
   const std::string text((std::istreambuf_iterator<char>(summary)),
                          std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"perforated\": true"), std::string::npos) << text;
@@ -68,14 +68,15 @@ TEST(HanchakPerforation, HardCasesStaySound)
         const std::string name = "hanchak-" + std::to_string(int(v)) + "-" +
                                  std::to_string(int(1e4 * h));
         Spall::RunResult  result;
-        const std::string dir = SpallTest::run_scene(
-          "hanchak-48MPa-axisymmetric-coupled.prm",
-          name,
-          {"Projectile/Striking velocity=" + std::to_string(v),
-           // The scene's rule: End time = 0.43 m / V.
-           "Time/End time=" + std::to_string(0.43 / v),
-           "Geometry/Mesh/Mesh size=" + std::to_string(h)},
-          &result);
+        const std::string dir =
+          SpallTest::run_scene("hanchak-48MPa-axisymmetric-coupled.prm",
+                               name,
+                               {"Projectile/Striking velocity=" +
+                                  std::to_string(v),
+                                // The scene's rule: End time = 0.43 m / V.
+                                "Time/End time=" + std::to_string(0.43 / v),
+                                "Geometry/Mesh/Mesh size=" + std::to_string(h)},
+                               &result);
         ASSERT_EQ(result.status, "completed") << name << ": " << result.message;
         const auto s         = SpallTest::read_csv(dir + "/statistics.csv");
         double     max_error = 0, max_speed = 0;
