@@ -462,6 +462,27 @@ namespace Spall
                                    positions[contact->node()],
                                    projectile_path.get());
       }
+    if (contact && !parameters.projectile.prescribed_path)
+      {
+        // A symmetry plane through the projectile's axis (the planes of a
+        // quarter model) holds it too: the target's other parts, whose
+        // lateral forces would cancel the modelled part's, are not there.
+        const auto            &body      = contact->projectile();
+        const auto             tip       = body.initial_tip();
+        const double           tolerance = 1e-6 * body.shape().diameter();
+        std::set<unsigned int> axes;
+        for (const auto *source : source_pointers)
+          for (const auto &point : source->constraint_points(
+                 parameters.boundary_conditions.symmetry))
+            for (unsigned int d = 0; d < dim; ++d)
+              if (std::abs(point.normal[d]) > 0.999 &&
+                  std::abs(body.axis()[d]) < 1e-12 &&
+                  std::abs(tip[d] - point.location[d]) <= tolerance)
+                axes.insert(d);
+        for (const unsigned int d : axes)
+          velocity_constraints.add(
+            d, {contact->node()}, {1.0}, positions[contact->node()], nullptr);
+      }
     try
       {
         velocity_constraints.initialize(lumped_mass);
