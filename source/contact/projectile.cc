@@ -1,6 +1,7 @@
 #include <deal.II/base/utilities.h>
 
 #include <spall/base/input_error.h>
+#include <spall/base/number_list.h>
 #include <spall/contact/projectile.h>
 
 #include <cmath>
@@ -132,23 +133,7 @@ namespace Spall
                    const unsigned int dim,
                    const std::string &entry)
       {
-        std::vector<double> x;
-        for (const std::string &part :
-             dealii::Utilities::split_string_list(text, ','))
-          {
-            double value = 0;
-            try
-              {
-                value = dealii::Utilities::string_to_double(part);
-              }
-            catch (...)
-              {
-                throw InputError(entry, "'" + part + "' is not a number");
-              }
-            if (!std::isfinite(value))
-              throw InputError(entry, "'" + part + "' is not finite");
-            x.push_back(value);
-          }
+        const std::vector<double> x = parse_number_list(text, entry);
         if (x.size() != dim)
           throw InputError(entry,
                            "expected " + std::to_string(dim) + " values (x, y" +

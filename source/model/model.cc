@@ -501,16 +501,24 @@ namespace Spall
           for (const index_type J : velocity_constraints.row(r).node)
             if (J >= n_fe_nodes && J < n_fe_nodes + n)
               of[J - n_fe_nodes].push_back(r);
-        constraint_row_start.assign(1, 0);
-        for (auto &rows : of)
-          {
-            std::sort(rows.begin(), rows.end());
-            rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
-            constraint_row.insert(constraint_row.end(),
-                                  rows.begin(),
-                                  rows.end());
-            constraint_row_start.push_back(constraint_row.size());
-          }
+        index_constraint_rows(of);
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  Model<dim>::index_constraint_rows(std::vector<std::vector<unsigned int>> &of)
+  {
+    constraint_row.clear();
+    constraint_row_start.assign(1, 0);
+    for (auto &list : of)
+      {
+        std::sort(list.begin(), list.end());
+        list.erase(std::unique(list.begin(), list.end()), list.end());
+        constraint_row.insert(constraint_row.end(), list.begin(), list.end());
+        constraint_row_start.push_back(constraint_row.size());
       }
   }
 
@@ -584,15 +592,7 @@ namespace Spall
     for (unsigned int k = 0; k < rows.size(); ++k)
       for (unsigned int j = values.start[k]; j < values.start[k + 1]; ++j)
         of[values.node[j]].push_back(rows[k]);
-    constraint_row.clear();
-    constraint_row_start.assign(1, 0);
-    for (auto &list : of)
-      {
-        std::sort(list.begin(), list.end());
-        list.erase(std::unique(list.begin(), list.end()), list.end());
-        constraint_row.insert(constraint_row.end(), list.begin(), list.end());
-        constraint_row_start.push_back(constraint_row.size());
-      }
+    index_constraint_rows(of);
   }
 
 

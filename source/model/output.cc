@@ -3,12 +3,36 @@
 #include <spall/output/atomic_file.h>
 #include <spall/output/vtu_writer.h>
 
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
 
 namespace Spall
 {
+  namespace
+  {
+    /**
+     * Two unit vectors that with the unit vector @p n make an orthonormal
+     * basis (3D; the crack disks and the projectile's rings).
+     */
+    template <int dim>
+    std::array<dealii::Tensor<1, dim>, 2>
+    plane_basis(const dealii::Tensor<1, dim> &n)
+    {
+      dealii::Tensor<1, dim> a, b;
+      a[std::abs(n[0]) < 0.9 ? 0 : 1] = 1;
+      a -= (a * n) * n;
+      a /= a.norm();
+      b[0] = n[1] * a[2] - n[2] * a[1];
+      b[1] = n[2] * a[0] - n[0] * a[2];
+      b[2] = n[0] * a[1] - n[1] * a[0];
+      return {{a, b}};
+    }
+  } // namespace
+
+
+
   template <int dim>
   void
   Model<dim>::copy_particle_slices()
@@ -141,14 +165,7 @@ namespace Spall
       }
     else
       {
-        dealii::Tensor<1, dim> a;
-        a[std::abs(e[0]) < 0.9 ? 0 : 1] = 1;
-        a -= (a * e) * e;
-        a /= a.norm();
-        dealii::Tensor<1, dim> b;
-        b[0] = e[1] * a[2] - e[2] * a[1];
-        b[1] = e[2] * a[0] - e[0] * a[2];
-        b[2] = e[0] * a[1] - e[1] * a[0];
+        const auto [a, b] = plane_basis(e);
         for (unsigned int k = 0; k < 16; ++k)
           radial.push_back(std::cos(k * M_PI / 8) * a +
                            std::sin(k * M_PI / 8) * b);
@@ -255,15 +272,7 @@ namespace Spall
           }
         else
           {
-            // Two unit vectors in the crack's plane.
-            dealii::Tensor<1, dim> a;
-            a[std::abs(crack.normal[0]) < 0.9 ? 0 : 1] = 1;
-            a -= (a * crack.normal) * crack.normal;
-            a /= a.norm();
-            dealii::Tensor<1, dim> b;
-            b[0] = crack.normal[1] * a[2] - crack.normal[2] * a[1];
-            b[1] = crack.normal[2] * a[0] - crack.normal[0] * a[2];
-            b[2] = crack.normal[0] * a[1] - crack.normal[1] * a[0];
+            const auto [a, b] = plane_basis(crack.normal);
             for (unsigned int k = 0; k < 8; ++k)
               extent.push_back(crack.radius * (std::cos(k * M_PI / 4) * a +
                                                std::sin(k * M_PI / 4) * b));

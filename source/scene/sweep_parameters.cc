@@ -1,6 +1,7 @@
 #include <deal.II/base/utilities.h>
 
 #include <spall/base/input_error.h>
+#include <spall/base/number_list.h>
 #include <spall/scene/sweep_parameters.h>
 
 #include <algorithm>
@@ -73,26 +74,7 @@ namespace Spall
     std::vector<double>
     numbers(const std::string &text, const std::string &entry)
     {
-      std::vector<double> values;
-      for (const std::string &part :
-           dealii::Utilities::split_string_list(text, ','))
-        {
-          if (part.empty())
-            continue;
-          double value = 0;
-          try
-            {
-              value = dealii::Utilities::string_to_double(part);
-            }
-          catch (...)
-            {
-              throw InputError(entry, "'" + part + "' is not a number");
-            }
-          if (!std::isfinite(value))
-            throw InputError(entry, "'" + part + "' is not finite");
-          values.push_back(value);
-        }
-      return values;
+      return parse_number_list(text, entry, true);
     }
 
 

@@ -291,6 +291,8 @@ namespace Spall
     /** cracks-NNNNN.vtu in @p directory; returns its name. */
     std::string write_cracks(const std::string &directory,
                              const unsigned int number) const;
+    /** constraint_row(_start) from the constraint rows of each particle. */
+    void index_constraint_rows(std::vector<std::vector<unsigned int>> &of);
     /** The particle parts of the constraints of the changed particles. */
     void update_constraint_rows(const std::vector<unsigned int> &changed);
     /**
