@@ -20,14 +20,15 @@
 #include <deal.II/matrix_free/fe_evaluation.h>
 #include <deal.II/matrix_free/matrix_free.h>
 
-#include <deal.II/numerics/data_out.h>
 
 #include <spall/base/input_error.h>
 #include <spall/fe/subdomain.h>
-#include <spall/output/atomic_file.h>
+#include <spall/output/vtu_writer.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <mutex>
 #include <sstream>
 
@@ -798,23 +799,50 @@ namespace Spall
       displacement.update_ghost_values();
       velocity.update_ghost_values();
 
-      DataOut<dim> data_out;
-      data_out.attach_dof_handler(impl->dof_handler);
-      const std::vector<
-        DataComponentInterpretation::DataComponentInterpretation>
-        vector_field(dim,
-                     DataComponentInterpretation::component_is_part_of_vector);
-      data_out.add_data_vector(displacement,
-                               std::vector<std::string>(dim, "displacement"),
-                               DataOut<dim>::type_dof_data,
-                               vector_field);
-      data_out.add_data_vector(velocity,
-                               std::vector<std::string>(dim, "velocity"),
-                               DataOut<dim>::type_dof_data,
-                               vector_field);
+      // The owned cells as one connected VTU piece: each vertex once, with
+      // the nodal displacement and velocity as point data, the cell means
+      // of the stress and of the material state as cell data (constant
+      // over a cell, as ParaView shows cell data).
+      std::vector<std::array<double, 3>>     points;
+      std::vector<std::vector<unsigned int>> cells;
+      std::vector<unsigned int>              cell_index;
+      std::vector<double>                    point_u, point_v;
+      std::map<unsigned int, unsigned int>   point_of_vertex;
+      // deal.II's lexicographic vertex order into VTK's.
+      static const unsigned int to_vtk[8] = {0, 1, 3, 2, 4, 5, 7, 6};
+      for (const auto &cell : impl->dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            std::vector<unsigned int> vertices;
+            for (unsigned int k = 0; k < GeometryInfo<dim>::vertices_per_cell;
+                 ++k)
+              {
+                const unsigned int v = to_vtk[k];
+                const auto [entry, inserted] =
+                  point_of_vertex.emplace(cell->vertex_index(v), points.size());
+                if (inserted)
+                  {
+                    std::array<double, 3> x = {{0, 0, 0}};
+                    for (unsigned int d = 0; d < dim; ++d)
+                      {
+                        x[d]           = cell->vertex(v)[d];
+                        const auto dof = cell->vertex_dof_index(v, d);
+                        point_u.push_back(displacement(dof));
+                        point_v.push_back(velocity(dof));
+                      }
+                    for (unsigned int d = dim; d < 3; ++d)
+                      {
+                        point_u.push_back(0);
+                        point_v.push_back(0);
+                      }
+                    points.push_back(x);
+                  }
+                vertices.push_back(entry->second);
+              }
+            cells.push_back(vertices);
+            cell_index.push_back(cell->active_cell_index());
+          }
 
-      // Cell means of the stress and of the material state.
-      const unsigned int n_cells  = impl->triangulation.n_active_cells();
       const auto         stress   = cell_stress();
       const char        *names[6] = {"stress_xx",
                                      "stress_yy",
@@ -824,25 +852,11 @@ namespace Spall
                                      "stress_xz"};
       const unsigned int ij[6][2] = {
         {0, 0}, {1, 1}, {2, 2}, {0, 1}, {1, 2}, {0, 2}};
-      std::vector<dealii::Vector<float>> cell_data(
-        7, dealii::Vector<float>(n_cells));
-      for (unsigned int c = 0; c < n_cells; ++c)
-        {
-          for (unsigned int s = 0; s < 6; ++s)
-            cell_data[s][c] = stress[c][ij[s][0]][ij[s][1]];
-          cell_data[6][c] = -trace(stress[c]) / 3;
-        }
-      for (unsigned int s = 0; s < 6; ++s)
-        data_out.add_data_vector(cell_data[s],
-                                 names[s],
-                                 DataOut<dim>::type_cell_data);
-      data_out.add_data_vector(cell_data[6],
-                               "pressure",
-                               DataOut<dim>::type_cell_data);
-
-      const auto state_names = impl->material.state_variable_names();
-      std::vector<dealii::Vector<float>> state_data(
-        state_names.size(), dealii::Vector<float>(n_cells));
+      const auto         state_names = impl->material.state_variable_names();
+      const unsigned int n_state     = state_names.size();
+      // Per active cell, then gathered for the owned ones in their order.
+      std::vector<std::vector<double>> state_of_cell(
+        n_state, std::vector<double>(stress.size()));
       const unsigned int L = impl->n_lanes, n_q = impl->n_q;
       for (unsigned int b = 0; b < impl->matrix_free.n_cell_batches(); ++b)
         for (unsigned int l = 0; l < L; ++l)
@@ -850,21 +864,36 @@ namespace Spall
             const int cell = impl->cell_of_lane[b * L + l];
             if (cell < 0)
               continue;
-            for (unsigned int s = 0; s < state_names.size(); ++s)
+            for (unsigned int s = 0; s < n_state; ++s)
               {
                 double mean = 0;
                 for (unsigned int q = 0; q < n_q; ++q)
                   mean += impl->state[((std::size_t(b) * n_q + q) * L + l) *
                                         impl->n_state +
                                       s];
-                state_data[s][cell] = mean / n_q;
+                state_of_cell[s][cell] = mean / n_q;
               }
           }
-      for (unsigned int s = 0; s < state_names.size(); ++s)
-        data_out.add_data_vector(state_data[s],
-                                 state_names[s],
-                                 DataOut<dim>::type_cell_data);
-      data_out.build_patches();
+      const std::size_t                n_cells = cells.size();
+      std::vector<std::vector<double>> cell_data(7 + n_state,
+                                                 std::vector<double>(n_cells));
+      for (std::size_t c = 0; c < n_cells; ++c)
+        {
+          const Material::Tensor2 &sigma = stress[cell_index[c]];
+          for (unsigned int s = 0; s < 6; ++s)
+            cell_data[s][c] = sigma[ij[s][0]][ij[s][1]];
+          cell_data[6][c] = -trace(sigma) / 3;
+          for (unsigned int s = 0; s < n_state; ++s)
+            cell_data[7 + s][c] = state_of_cell[s][cell_index[c]];
+        }
+      const std::vector<Output::PointField> point_fields = {
+        {"displacement", 3, point_u.data()}, {"velocity", 3, point_v.data()}};
+      std::vector<Output::PointField> cell_fields;
+      for (unsigned int s = 0; s < 6; ++s)
+        cell_fields.push_back({names[s], 1, cell_data[s].data()});
+      cell_fields.push_back({"pressure", 1, cell_data[6].data()});
+      for (unsigned int s = 0; s < n_state; ++s)
+        cell_fields.push_back({state_names[s], 1, cell_data[7 + s].data()});
 
       const unsigned int rank =
         Utilities::MPI::this_mpi_process(impl->communicator);
@@ -874,8 +903,15 @@ namespace Spall
         return name + "-" + Utilities::int_to_string(number, 5) + "." +
                Utilities::int_to_string(r, 3) + ".vtu";
       };
-      Output::write_atomically(directory + "/" + piece(rank),
-                               [&](std::ostream &o) { data_out.write_vtu(o); });
+      Output::write_cells_vtu(
+        directory + "/" + piece(rank),
+        points,
+        cells,
+        std::vector<Output::CellType>(n_cells,
+                                      dim == 2 ? Output::CellType::quad
+                                               : Output::CellType::hexahedron),
+        point_fields,
+        cell_fields);
       const std::string record =
         name + "-" + Utilities::int_to_string(number, 5) + ".pvtu";
       if (rank == 0)
@@ -883,10 +919,10 @@ namespace Spall
           std::vector<std::string> pieces;
           for (unsigned int r = 0; r < n_ranks; ++r)
             pieces.push_back(piece(r));
-          Output::write_atomically(directory + "/" + record,
-                                   [&](std::ostream &o) {
-                                     data_out.write_pvtu_record(o, pieces);
-                                   });
+          Output::write_pvtu_record(directory + "/" + record,
+                                    pieces,
+                                    point_fields,
+                                    cell_fields);
         }
       return record;
     }

@@ -74,6 +74,22 @@ namespace Spall
 
 
       /**
+       * The XML declaration and the opening VTKFile element of @p type
+       * ("UnstructuredGrid", "PUnstructuredGrid"), as every file here
+       * starts.
+       */
+      void
+      open_vtk_file(std::ostream &out, const char *type)
+      {
+        out << "<?xml version=\"1.0\"?>\n"
+            << "<VTKFile type=\"" << type << "\" version=\"1.0\" "
+            << "byte_order=\"" << host_byte_order()
+            << "\" header_type=\"UInt64\">\n";
+      }
+
+
+
+      /**
        * Base64 encoder that streams its input: bytes come in pieces of any
        * length and go out in buffered blocks, so a large point cloud is never
        * held twice in memory. finish() pads the last group with '='.
@@ -257,11 +273,8 @@ namespace Spall
       check_fields(fields, n_points);
 
       write_atomically(filename, [&](std::ostream &out) {
-        out << "<?xml version=\"1.0\"?>\n"
-            << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
-            << "byte_order=\"" << host_byte_order()
-            << "\" header_type=\"UInt64\">\n"
-            << "  <UnstructuredGrid>\n"
+        open_vtk_file(out, "UnstructuredGrid");
+        out << "  <UnstructuredGrid>\n"
             << "    <Piece NumberOfPoints=\"" << n_points
             << "\" NumberOfCells=\"" << n_points << "\">\n";
 
@@ -319,28 +332,53 @@ namespace Spall
                        const std::vector<std::vector<unsigned int>> &cells,
                        const std::vector<PointField> &cell_fields)
     {
+      std::vector<CellType> types;
+      for (const auto &cell : cells)
+        types.push_back(cell.size() == 2 ? CellType::line : CellType::polygon);
+      write_cells_vtu(filename, points, cells, types, {}, cell_fields);
+    }
+
+
+
+    void
+    write_cells_vtu(const std::string                            &filename,
+                    const std::vector<std::array<double, 3>>     &points,
+                    const std::vector<std::vector<unsigned int>> &cells,
+                    const std::vector<CellType>                  &types,
+                    const std::vector<PointField>                &point_fields,
+                    const std::vector<PointField>                &cell_fields)
+    {
       const std::size_t n_cells = cells.size();
+      check_fields(point_fields, points.size());
       check_fields(cell_fields, n_cells);
+      if (types.size() != n_cells)
+        throw std::invalid_argument(
+          "write_cells_vtu: the number of cell types differs from the "
+          "number of cells.");
       std::vector<std::int64_t> offsets(n_cells);
       std::size_t               n_entries = 0;
       for (std::size_t c = 0; c < n_cells; ++c)
         {
-          if (cells[c].size() < 2)
+          const std::size_t n    = cells[c].size();
+          const bool        fits = types[c] == CellType::vertex       ? n == 1
+                                   : types[c] == CellType::line       ? n == 2
+                                   : types[c] == CellType::quad       ? n == 4
+                                   : types[c] == CellType::hexahedron ? n == 8
+                                                                      : n >= 3;
+          if (!fits)
             throw std::invalid_argument(
-              "write_polygons_vtu: a cell has fewer than 2 vertices.");
+              "write_cells_vtu: a cell has " + std::to_string(n) +
+              " vertices, which its type does not have.");
           for (const unsigned int v : cells[c])
             if (v >= points.size())
               throw std::invalid_argument(
-                "write_polygons_vtu: a cell refers to a missing point.");
-          n_entries += cells[c].size();
+                "write_cells_vtu: a cell refers to a missing point.");
+          n_entries += n;
           offsets[c] = n_entries;
         }
       write_atomically(filename, [&](std::ostream &out) {
-        out << "<?xml version=\"1.0\"?>\n"
-            << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
-            << "byte_order=\"" << host_byte_order()
-            << "\" header_type=\"UInt64\">\n"
-            << "  <UnstructuredGrid>\n"
+        open_vtk_file(out, "UnstructuredGrid");
+        out << "  <UnstructuredGrid>\n"
             << "    <Piece NumberOfPoints=\"" << points.size()
             << "\" NumberOfCells=\"" << n_cells << "\">\n";
         out << "      <Points>\n";
@@ -375,21 +413,70 @@ namespace Spall
                                        [&](std::size_t i, std::int64_t *c) {
                                          *c = offsets[i];
                                        });
-        // VTK_LINE for two vertices, VTK_POLYGON otherwise.
         write_data_array<std::uint8_t>(out,
                                        "UInt8",
                                        "types",
                                        1,
                                        n_cells,
                                        [&](std::size_t i, std::uint8_t *c) {
-                                         *c = cells[i].size() == 2 ? 3 : 7;
+                                         *c =
+                                           static_cast<std::uint8_t>(types[i]);
                                        });
         out << "      </Cells>\n";
+        if (!point_fields.empty())
+          {
+            out << "      <PointData>\n";
+            write_fields(out, point_fields, points.size());
+            out << "      </PointData>\n";
+          }
         out << "      <CellData>\n";
         write_fields(out, cell_fields, n_cells);
         out << "      </CellData>\n";
         out << "    </Piece>\n"
             << "  </UnstructuredGrid>\n"
+            << "</VTKFile>\n";
+      });
+    }
+
+
+
+    void
+    write_pvtu_record(const std::string              &filename,
+                      const std::vector<std::string> &pieces,
+                      const std::vector<PointField>  &point_fields,
+                      const std::vector<PointField>  &cell_fields)
+    {
+      check_fields(point_fields, 0);
+      check_fields(cell_fields, 0);
+      const auto declare = [](std::ostream                  &out,
+                              const std::vector<PointField> &fields) {
+        for (const PointField &field : fields)
+          {
+            // write_fields() writes a symmetric tensor as the full one.
+            const unsigned int nc =
+              field.n_components == 6 ? 9 : field.n_components;
+            out << "      <PDataArray type=\"Float64\" Name=\""
+                << xml_escape(field.name) << "\"";
+            if (nc != 1)
+              out << " NumberOfComponents=\"" << nc << "\"";
+            out << "/>\n";
+          }
+      };
+      write_atomically(filename, [&](std::ostream &out) {
+        open_vtk_file(out, "PUnstructuredGrid");
+        out << "  <PUnstructuredGrid GhostLevel=\"0\">\n"
+            << "    <PPoints>\n"
+            << "      <PDataArray type=\"Float64\" NumberOfComponents=\"3\"/>\n"
+            << "    </PPoints>\n"
+            << "    <PPointData>\n";
+        declare(out, point_fields);
+        out << "    </PPointData>\n"
+            << "    <PCellData>\n";
+        declare(out, cell_fields);
+        out << "    </PCellData>\n";
+        for (const std::string &piece : pieces)
+          out << "    <Piece Source=\"" << xml_escape(piece) << "\"/>\n";
+        out << "  </PUnstructuredGrid>\n"
             << "</VTKFile>\n";
       });
     }

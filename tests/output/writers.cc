@@ -304,6 +304,73 @@ namespace
 
 
 
+  TEST(VtuWriter, CellsShareVerticesAndCarryCellData)
+  {
+    // Two quadrilaterals side by side: six shared vertices, not eight,
+    // point data per vertex, cell data per cell, VTK_QUAD types.
+    const TemporaryDirectory directory;
+    const std::string        filename = (directory.path / "cells.vtu").string();
+    const std::vector<std::array<double, 3>>     points = {{{0., 0., 0.}},
+                                                           {{1., 0., 0.}},
+                                                           {{2., 0., 0.}},
+                                                           {{0., 1., 0.}},
+                                                           {{1., 1., 0.}},
+                                                           {{2., 1., 0.}}};
+    const std::vector<std::vector<unsigned int>> cells  = {{0, 1, 4, 3},
+                                                           {1, 2, 5, 4}};
+    const std::vector<double> u = {0, 1, 2, 3, 4, 5}, stress = {7., 8.};
+    write_cells_vtu(filename,
+                    points,
+                    cells,
+                    {CellType::quad, CellType::quad},
+                    {{"u", 1, u.data()}},
+                    {{"stress_xx", 1, stress.data()}});
+    ptree tree;
+    boost::property_tree::read_xml(filename, tree);
+    const ptree &piece = tree.get_child("VTKFile.UnstructuredGrid.Piece");
+    EXPECT_EQ(piece.get<unsigned int>("<xmlattr>.NumberOfPoints"), 6u);
+    EXPECT_EQ(piece.get<unsigned int>("<xmlattr>.NumberOfCells"), 2u);
+    EXPECT_EQ(decode_data_array<double>(
+                *data_arrays(piece.get_child("PointData")).at("u")),
+              u);
+    EXPECT_EQ(decode_data_array<double>(
+                *data_arrays(piece.get_child("CellData")).at("stress_xx")),
+              stress);
+    const auto cell_arrays = data_arrays(piece.get_child("Cells"));
+    EXPECT_EQ(decode_data_array<std::int64_t>(*cell_arrays.at("connectivity")),
+              (std::vector<std::int64_t>{0, 1, 4, 3, 1, 2, 5, 4}));
+    EXPECT_EQ(decode_data_array<std::uint8_t>(*cell_arrays.at("types")),
+              (std::vector<std::uint8_t>{9, 9}));
+
+    // A vertex count that does not fit the type, or a missing point.
+    const std::string bad = (directory.path / "bad.vtu").string();
+    EXPECT_THROW(
+      write_cells_vtu(bad, points, {{0, 1, 4}}, {CellType::quad}, {}, {}),
+      std::invalid_argument);
+    EXPECT_THROW(
+      write_cells_vtu(bad, points, {{0, 1, 4, 9}}, {CellType::quad}, {}, {}),
+      std::invalid_argument);
+
+    // The record names the pieces and declares the same arrays.
+    const std::string record = (directory.path / "cells.pvtu").string();
+    write_pvtu_record(record,
+                      {"cells.vtu"},
+                      {{"u", 1, nullptr}},
+                      {{"stress_xx", 1, nullptr}});
+    ptree pvtu;
+    boost::property_tree::read_xml(record, pvtu);
+    const ptree &grid = pvtu.get_child("VTKFile.PUnstructuredGrid");
+    EXPECT_EQ(grid.get<std::string>("PCellData.PDataArray.<xmlattr>.Name"),
+              "stress_xx");
+    EXPECT_EQ(grid.get<std::string>("PPointData.PDataArray.<xmlattr>.Name"),
+              "u");
+    EXPECT_EQ(grid.get<std::string>("Piece.<xmlattr>.Source"), "cells.vtu");
+    EXPECT_EQ(directory.files(),
+              (std::vector<std::string>{"cells.pvtu", "cells.vtu"}));
+  }
+
+
+
   TEST(PVDRecord, TwoTimesTwoParts)
   {
     const TemporaryDirectory directory;

@@ -153,6 +153,43 @@ spall_bad_scene(pressure_of_x 28
   [=[: Boundary conditions/Pressure/Function expression: ]=]
   [=[in the names t,P,e,pi \(a function of time only: x, y and z are not available]=])
 
+# FE output (issue 14): the cells of a piece as one connected mesh (each
+# vertex once: 81 x 7 vertices for the 80 x 6 cells of compare_bar.prm as
+# fe, not 4 per cell), displacement and velocity as point data, the stress
+# components, the pressure and the material state as cell data, one value
+# per cell; the .pvtu record declares the same arrays.
+spall_cli_test(fe_vtu_cell_data
+  --copy ${SPALL}/good/compare_bar.prm
+  -- bash -c [=["$0" --set Discretization=fe --set "Output/Write FE mesh=true" compare_bar.prm || exit
+python3 - <<'END'
+import base64, struct, sys
+import xml.etree.ElementTree as ET
+piece = ET.parse("compare-bar-output/fe-00000.000.vtu").find("UnstructuredGrid/Piece")
+bad = []
+if (piece.get("NumberOfPoints"), piece.get("NumberOfCells")) != ("567", "480"):
+    bad.append("points, cells %s %s" % (piece.get("NumberOfPoints"), piece.get("NumberOfCells")))
+def names(parent):
+    return [a.get("Name") for a in parent] if parent is not None else []
+cell = names(piece.find("CellData"))
+if cell != ["stress_xx", "stress_yy", "stress_zz", "stress_xy", "stress_yz", "stress_xz", "pressure"]:
+    bad.append("cell data %s" % cell)
+if names(piece.find("PointData")) != ["displacement", "velocity"]:
+    bad.append("point data %s" % names(piece.find("PointData")))
+for array in piece.find("CellData"):
+    raw = base64.b64decode(array.text.strip())
+    if struct.unpack("<Q", raw[:8])[0] != 480 * 8 or len(raw) != 8 + 480 * 8:
+        bad.append("%s: not 480 values" % array.get("Name"))
+types = [a for a in piece.find("Cells") if a.get("Name") == "types"][0]
+if set(base64.b64decode(types.text.strip())[8:]) != {9}:
+    bad.append("cell types are not all VTK_QUAD")
+record = ET.parse("compare-bar-output/fe-00000.pvtu").find("PUnstructuredGrid")
+if names(record.find("PCellData")) != cell or names(record.find("PPointData")) != ["displacement", "velocity"]:
+    bad.append("pvtu arrays")
+if [p.get("Source") for p in record.findall("Piece")] != ["fe-00000.000.vtu"]:
+    bad.append("pvtu pieces")
+sys.exit(", ".join(bad) if bad else 0)
+END]=] ${BIN})
+
 # Geometry/Mesh (issue 14's silent traps, and Geometry/Mesh/Parameters): a
 # mesh file given with Region = box is refused, not ignored ...
 spall_bad_scene(mesh_file_region_box 7

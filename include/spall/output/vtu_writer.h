@@ -87,6 +87,48 @@ namespace Spall
                             const std::vector<std::vector<unsigned int>> &cells,
                             const std::vector<PointField> &cell_fields);
 
+    /** The VTK cell types that write_cells_vtu() writes. */
+    enum class CellType : unsigned char
+    {
+      vertex     = 1,
+      line       = 3,
+      polygon    = 7,
+      quad       = 9,
+      hexahedron = 12
+    };
+
+    /**
+     * Write the cells @p cells (vertex indices into @p points, in VTK's
+     * order for their type: a quadrilateral counter-clockwise, a
+     * hexahedron its bottom face counter-clockwise seen from inside, then
+     * the top face above it) of the VTK types @p types, with the point data
+     * @p point_fields (one tuple per point) and the cell data
+     * @p cell_fields (one tuple per cell), atomically as
+     * write_point_cloud_vtu(). A mesh whose cells share their vertices, so
+     * that ParaView sees one connected body with its cell data constant
+     * over each cell. @throws std::invalid_argument for a cell that refers
+     * to a missing point, a vertex count that does not fit its type (2 for
+     * a line, 4 for a quadrilateral, 8 for a hexahedron, at least 3 for a
+     * polygon, 1 for a vertex), or a malformed field.
+     */
+    void write_cells_vtu(const std::string                            &filename,
+                         const std::vector<std::array<double, 3>>     &points,
+                         const std::vector<std::vector<unsigned int>> &cells,
+                         const std::vector<CellType>                  &types,
+                         const std::vector<PointField> &point_fields,
+                         const std::vector<PointField> &cell_fields);
+
+    /**
+     * The .pvtu record @p filename of the pieces @p pieces (file names
+     * relative to it), each written by write_cells_vtu() with fields of the
+     * names and components of @p point_fields and @p cell_fields (their
+     * values are not read), atomically.
+     */
+    void write_pvtu_record(const std::string              &filename,
+                           const std::vector<std::string> &pieces,
+                           const std::vector<PointField>  &point_fields,
+                           const std::vector<PointField>  &cell_fields);
+
     /**
      * The record of a time series for ParaView: a .pvd "Collection" file with
      * one `<DataSet timestep="..." group="" part="..." file="..."/>` per
