@@ -120,7 +120,14 @@ namespace Spall
                                      std::abs(energy.internal_work),
                                      std::abs(energy.external_work),
                                      energy.initial_energy});
-      energy.error       = scale > 0 ? std::abs(total) / scale : 0.0;
+      // Until energy has entered the body (an initial kinetic energy or
+      // the first work of a load), the energies of a level are those of
+      // the staggered first half step, whose work is booked a level later:
+      // nothing is out of balance yet, and a ratio to them would read 1.
+      const bool nothing_entered =
+        energy.initial_energy == 0 && energy.external_work == 0;
+      energy.error =
+        scale > 0 && !nothing_entered ? std::abs(total) / scale : 0.0;
       // Like the guard, skip the first steps, where the energies are
       // round-off and their ratio means nothing.
       if (time.step > 10)

@@ -153,6 +153,17 @@ spall_bad_scene(pressure_of_x 28
   [=[: Boundary conditions/Pressure/Function expression: ]=]
   [=[in the names t,P,e,pi \(a function of time only: x, y and z are not available]=])
 
+# The energy balance error of the first levels of a pressure ramp (the
+# user guide's minimal scene, a row per step): 0 at step 0, and 0 at step
+# 1, where the ramp's first work is not booked yet (it read 1 before); from
+# step 2 on a ratio of real energies (below 0.1 by then).
+spall_cli_test(energy_error_first_rows
+  --copy ${SPALL}/good/minimal.prm
+  --file-matches minimal-output/statistics.csv [=[^0\.000000000e\+00,0,([^,]*,){6}0\.000000000e\+00,]=]
+  --file-matches minimal-output/statistics.csv [=[^[^,]*,1,([^,]*,){6}0\.000000000e\+00,]=]
+  --file-matches minimal-output/statistics.csv [=[^[^,]*,2,([^,]*,){6}[0-9]\.[0-9]{9}e-0[2-9],]=]
+  -- ${BIN} --set "Time/End time=2e-5" minimal.prm)
+
 # FE output (issue 14): the cells of a piece as one connected mesh (each
 # vertex once: 81 x 7 vertices for the 80 x 6 cells of compare_bar.prm as
 # fe, not 4 per cell), displacement and velocity as point data, the stress
