@@ -8,8 +8,11 @@ DIRECTORY/<discretization>/probes.csv (or, for a scene without probe points,
 its statistics.csv), and writes DIRECTORY/compare.png: on the left the probe
 histories of the three runs overlaid (sigma_xx above, velocity v_x below; the
 kinetic and internal energy without probes), on the right bars of the wall
-time, the peak memory and the largest energy balance error. spall runs this
-script itself after writing compare.csv; run it by hand to re-plot. The PNG is
+time, the peak memory and the largest energy balance error (a failed run's bar
+hatched, and the title says so only then). Lines: one colour per run, one line
+style per probe. It prints the title and the legend it drew. spall runs this
+script itself after writing compare.csv; run it by hand to re-plot (with an
+interpreter that has matplotlib, e.g. /usr/bin/python3 on Debian). The PNG is
 written to a temporary name and renamed, so that an interrupted run never
 leaves half a file.
 """
@@ -19,10 +22,9 @@ import csv
 import math
 import os
 
-import matplotlib
+from matplotlib_or_exit import pyplot
 
-matplotlib.use("Agg")  # no display needed
-import matplotlib.pyplot as plt  # noqa: E402
+plt = pyplot()
 
 # One colour per discretisation (lines and bars), one line style per probe.
 COLOURS = {"coupled": "C0", "efg": "C1", "fe": "C2"}
@@ -60,9 +62,11 @@ def read_compare(filename):
 
 
 def plot_histories(axes, directory, rows):
-    """The probe (or energy) histories of every run that wrote them."""
+    """The probe (or energy) histories of every run that wrote them; returns
+    the numbers of the probes drawn."""
     sigma, velocity = axes
     plotted = False
+    drawn = set()
     for row in rows:
         name = row["discretization"]
         colour = COLOURS.get(name, "C7")
@@ -76,6 +80,7 @@ def plot_histories(axes, directory, rows):
                            style, color=colour, label="%s p%d" % (name, p))
                 velocity.plot(t, probes["p%d_vx" % p], style, color=colour,
                               label="%s p%d" % (name, p))
+                drawn.add(p)
                 p += 1
             plotted = True
             continue
@@ -101,7 +106,13 @@ def plot_histories(axes, directory, rows):
         a.grid(True, alpha=0.3)
         if plotted:
             a.legend(fontsize="x-small", ncol=2)
-    sigma.set_title("histories (line style: probe p0 -, p1 --, p2 :, p3 -.)")
+    if drawn:
+        sigma.set_title("histories (colour: run; line style: " + ", ".join(
+            "p%d %s" % (p, STYLES[p % len(STYLES)]) for p in sorted(drawn))
+            + ")")
+    else:
+        sigma.set_title("histories (colour: run)")
+    return drawn
 
 
 def plot_bars(axis, rows, column, label, log=False):
@@ -157,10 +168,18 @@ def main():
     plot_bars(figure.add_subplot(grid[4:6, 1]), rows,
               "max_energy_balance_error", "max energy balance error [-]",
               log=True)
-    figure.suptitle("spall compare: " + os.path.basename(
-        os.path.normpath(args.directory)) + " (hatched: failed)")
+    title = "spall compare: " + os.path.basename(
+        os.path.normpath(args.directory))
+    if any(row["status"] == "failed" for row in rows):
+        title += " (hatched: failed)"
+    figure.suptitle(title)
     figure.tight_layout()
-    save(figure, os.path.join(args.directory, "compare.png"))
+    png = os.path.join(args.directory, "compare.png")
+    legend = sigma.get_legend_handles_labels()[1]
+    save(figure, png)
+    # What the plot shows, for a reader of the log (and the tests).
+    print("%s: title '%s'; %s; legend: %s" % (
+        png, title, sigma.get_title(), ", ".join(legend) or "none"))
 
 
 if __name__ == "__main__":

@@ -16,13 +16,9 @@ import csv
 import os
 import sys
 
-try:
-    import matplotlib
-except ImportError:
-    sys.exit("plot_cracks.py: matplotlib is missing (Debian: apt install "
-             "python3-matplotlib, and run this with /usr/bin/python3)")
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib_or_exit import pyplot
+
+plt = pyplot()
 from matplotlib.collections import LineCollection  # noqa: E402
 
 

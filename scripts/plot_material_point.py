@@ -18,10 +18,9 @@ import math
 import os
 import sys
 
-import matplotlib
+from matplotlib_or_exit import pyplot
 
-matplotlib.use("Agg")  # no display needed
-import matplotlib.pyplot as plt  # noqa: E402
+plt = pyplot()
 
 
 def read_csv(filename):

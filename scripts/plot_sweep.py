@@ -21,10 +21,9 @@ import csv
 import json
 import os
 
-import matplotlib
+from matplotlib_or_exit import pyplot
 
-matplotlib.use("Agg")  # no display needed
-import matplotlib.pyplot as plt  # noqa: E402
+plt = pyplot()
 
 MARKERS = ["s", "^", "D", "v", "P", "*", "X", "<", ">"]
 

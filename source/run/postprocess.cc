@@ -10,6 +10,7 @@
 
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <limits>
 
@@ -282,6 +283,13 @@ namespace Spall
         summary.set("bytes_per_particle", model->efg()->bytes_per_particle());
       }
     summary.set("volume", model->total_volume());
+    if (probes->size() > 0)
+      {
+        std::vector<std::string> reads;
+        for (unsigned int p = 0; p < probes->size(); ++p)
+          reads.push_back(probes->reads(p));
+        summary.set("probe_reads", reads);
+      }
     summary.set("n_steps", clock.step);
     summary.set("simulated_time", clock.t);
     summary.set("time_step", clock.dt);
@@ -295,6 +303,19 @@ namespace Spall
     summary.set("damping_work", e.damping_work);
     if (material->dissipated_energy_index() >= 0)
       summary.set("dissipated_energy", model->dissipated_energy());
+    {
+      // The volume of fully damaged material the damage amounts to.
+      const auto names  = material->state_variable_names();
+      const auto damage = std::find(names.begin(), names.end(), "damage");
+      if (damage != names.end())
+        {
+          const unsigned int index = damage - names.begin();
+          double volume = model->fe() ? model->fe()->integrate_state(index) : 0;
+          if (model->efg())
+            volume += model->efg()->integrate_state(index);
+          summary.set("damaged_volume", volume);
+        }
+    }
     if (const auto *fracture = model->cracking())
       {
         Output::JsonObject cracks;

@@ -130,8 +130,13 @@ namespace Spall
       std::optional<double> n_fe_cells, n_particles, n_steps, wall_time,
         loop_time, output_time, peak_memory_mb, max_energy_error, kinetic,
         internal;
+      /** With a damage model: summary.json's dissipated_energy (J) and
+       * damaged_volume (m^3). */
+      std::optional<double> dissipated, damaged_volume;
       /** "run" or "process" (peak_memory_scope of summary.json). */
       std::string memory_scope;
+      /** Per probe point: "FE" or "particles" (summary.json probe_reads). */
+      std::vector<std::string> probe_reads;
       /** Per probe point, from probes.csv. */
       std::vector<std::optional<PeakArrival>> probes;
     };
@@ -162,7 +167,13 @@ namespace Spall
       figures.internal         = number("internal_energy");
       if (const auto bytes = number("peak_memory_bytes"))
         figures.peak_memory_mb = *bytes / 1e6;
-      figures.memory_scope = summary.get("peak_memory_scope", "process");
+      figures.dissipated     = number("dissipated_energy");
+      figures.damaged_volume = number("damaged_volume");
+      figures.memory_scope   = summary.get("peak_memory_scope", "process");
+      if (const auto reads = summary.get_child_optional("probe_reads"))
+        for (const auto &entry : *reads)
+          figures.probe_reads.push_back(entry.second.get_value<std::string>());
+      figures.probe_reads.resize(n_probes);
       if (const auto timers = summary.get_child_optional("timers"))
         {
           double loop = 0;
@@ -295,6 +306,16 @@ namespace Spall
       unsigned int                       dim      = 3;
       std::vector<std::array<double, 3>> probe_points;
 
+      /** Whether a run's material tracks dissipation or damage. */
+      bool
+      has_dissipation() const
+      {
+        for (const Figures &f : figures)
+          if (f.dissipated || f.damaged_volume)
+            return true;
+        return false;
+      }
+
       /** The index of the coupled run if it finished, the reference. */
       std::optional<std::size_t>
       reference() const
@@ -357,6 +378,10 @@ namespace Spall
         else
           out << ",final_kinetic_energy [J],final_kinetic_energy_rel_diff [-],"
                  "final_internal_energy [J],final_internal_energy_rel_diff [-]";
+        for (unsigned int p = 0; p < table.n_probes; ++p)
+          out << ",p" << p << "_reads";
+        if (table.has_dissipation())
+          out << ",dissipated_energy [J],damaged_volume [m^3]";
         out << ",message\n";
 
         for (std::size_t i = 0; i < table.runs.size(); ++i)
@@ -396,6 +421,11 @@ namespace Spall
                     << Study::csv_number(f.internal) << ','
                     << Study::csv_number(table.difference(i, internal));
               }
+            for (const std::string &reads : f.probe_reads)
+              out << ',' << reads;
+            if (table.has_dissipation())
+              out << ',' << Study::csv_number(f.dissipated) << ','
+                  << Study::csv_number(f.damaged_volume);
             out << ',' << Study::csv_string(run.result.message) << '\n';
           }
       });
@@ -455,6 +485,16 @@ namespace Spall
             out << " final kinetic energy [J] | final internal energy [J] |";
             rule += "---:|---:|";
           }
+        if (table.n_probes > 0)
+          {
+            out << " probes read |";
+            rule += "---|";
+          }
+        if (table.has_dissipation())
+          {
+            out << " dissipated energy [J] | damaged volume [m^3] |";
+            rule += "---:|---:|";
+          }
         out << "\n" << rule << "\n";
 
         for (std::size_t i = 0; i < table.runs.size(); ++i)
@@ -497,6 +537,18 @@ namespace Spall
                     << md_cell(f.internal, "%.4g")
                     << md_percent(table.difference(i, internal)) << " |";
               }
+            if (table.n_probes > 0)
+              {
+                std::string reads;
+                for (unsigned int p = 0; p < table.n_probes; ++p)
+                  reads += (p > 0 ? ", " : "") + std::string("p") +
+                           std::to_string(p) + ": " +
+                           (f.probe_reads[p].empty() ? "–" : f.probe_reads[p]);
+                out << ' ' << reads << " |";
+              }
+            if (table.has_dissipation())
+              out << ' ' << md_cell(f.dissipated, "%.4g") << " | "
+                  << md_cell(f.damaged_volume, "%.4g") << " |";
             out << "\n";
           }
 
@@ -545,12 +597,20 @@ namespace Spall
             out << " m. peak |σxx|: the largest |sxx| of probes.csv; "
                    "arrival: the first time |sxx| reaches half of that "
                    "peak (linear between the rows of probes.csv, so within "
-                   "one statistics interval).\n";
+                   "one statistics interval). probes read: whether a probe "
+                   "interpolates the FE mesh (its cell's mean stress) or "
+                   "the particles (MLS), summary.json `probe_reads`.\n";
           }
         else
           out << "- the scene has no probe points: the quantity of "
                  "interest is the kinetic and internal energy at the end "
                  "(summary.json).\n";
+        if (table.has_dissipation())
+          out << "- dissipated energy: what the material dissipated at the "
+                 "end (summary.json `dissipated_energy`); damaged volume: "
+                 "the integral of the damage over the body, the volume of "
+                 "fully damaged material it amounts to (summary.json "
+                 "`damaged_volume`).\n";
         out << "- (±x %): relative difference to the coupled run, "
                "(value - coupled) / |coupled|.\n";
       });

@@ -449,10 +449,14 @@ set_tests_properties(cli/mpi_fe_ranks PROPERTIES LABELS cli TIMEOUT 300)
 # time steps; the discrete fronts come 0.6 us early in fe and coupled, 1.2
 # us late in efg). The plot is checked where the configure step finds
 # matplotlib.
-set(SPALL_COMPARE_HEADER [=[^discretization,status,n_fe_cells \[-\],n_particles \[-\],n_steps \[-\],wall_time \[s\],step_loop_time \[s\],peak_memory \[MB\],max_energy_balance_error \[-\],p0_peak_abs_sxx \[Pa\],p0_peak_abs_sxx_rel_diff \[-\],p0_arrival_time \[s\],p0_arrival_time_rel_diff \[-\],p1_peak_abs_sxx \[Pa\],p1_peak_abs_sxx_rel_diff \[-\],p1_arrival_time \[s\],p1_arrival_time_rel_diff \[-\],message$]=])
+set(SPALL_COMPARE_HEADER [=[^discretization,status,n_fe_cells \[-\],n_particles \[-\],n_steps \[-\],wall_time \[s\],step_loop_time \[s\],peak_memory \[MB\],max_energy_balance_error \[-\],p0_peak_abs_sxx \[Pa\],p0_peak_abs_sxx_rel_diff \[-\],p0_arrival_time \[s\],p0_arrival_time_rel_diff \[-\],p1_peak_abs_sxx \[Pa\],p1_peak_abs_sxx_rel_diff \[-\],p1_arrival_time \[s\],p1_arrival_time_rel_diff \[-\],p0_reads,p1_reads,message$]=])
+# The plot (where the configure step finds matplotlib): the script says
+# what it drew: no "(hatched: failed)" when nothing failed, a line style
+# for the two probes that exist only, a legend entry per run and probe.
 set(compare_plot)
 if(SPALL_NO_MATPLOTLIB EQUAL 0)
-  set(compare_plot --file compare-bar-output/compare.png)
+  set(compare_plot --file compare-bar-output/compare.png
+    --stdout [=[^compare-bar-output/compare\.png: title 'spall compare: compare-bar-output'. histories \(colour: run. line style: p0 -, p1 --\). legend: coupled p0, coupled p1, efg p0, efg p1, fe p0, fe p1$]=])
 endif()
 spall_cli_test(compare_run
   --copy ${SPALL}/good/compare_bar.prm
@@ -469,6 +473,10 @@ spall_cli_test(compare_run
   --file-matches compare-bar-output/fe/summary.json [=["status": "completed"]=]
   --file-matches compare-bar-output/efg/overrides.txt [=[^--set "Output/Output directory=compare-bar-output/efg"$]=]
   --file compare-bar-output/fe/probes.csv
+  --file-matches compare-bar-output/compare.csv [=[^coupled,completed,.*,FE,FE,$]=]
+  --file-matches compare-bar-output/compare.csv [=[^efg,completed,.*,particles,particles,$]=]
+  --file-matches compare-bar-output/compare.csv [=[^fe,completed,.*,FE,FE,$]=]
+  --file-matches compare-bar-output/compare.md [=[ \| p0: FE, p1: FE \|$]=]
   ${compare_plot}
   -- bash -c [=["$0" compare compare_bar.prm || exit
 awk -F, '
@@ -526,6 +534,57 @@ then
   exit 9
 fi]=] ${BIN})
 set_tests_properties(cli/compare_no_matplotlib PROPERTIES TIMEOUT 300)
+
+# The plot script itself: a failed run's bar is hatched and only then does
+# the title say so (the compare.csv of a run with efg marked failed); run
+# with an interpreter whose matplotlib cannot be imported (a stand-in
+# package on PYTHONPATH that raises ImportError), it stops with exit
+# status 1 and says so instead of a traceback.
+if(SPALL_NO_MATPLOTLIB EQUAL 0)
+  spall_cli_test(plot_compare_failed_title
+    --copy ${SPALL}/good/compare_bar.prm
+    --stdout [=[^failed/compare\.png: title 'spall compare: failed \(hatched: failed\)'. ]=]
+    -- bash -c [=[SPALL_PYTHON=/nonexistent "$0" compare compare_bar.prm > /dev/null || exit
+cp -r compare-bar-output failed
+sed -i 's/^efg,completed,/efg,failed,/' failed/compare.csv
+/usr/bin/python3 "$1" failed]=] ${BIN} ${CMAKE_SOURCE_DIR}/scripts/plot_compare.py)
+  set_tests_properties(cli/plot_compare_failed_title PROPERTIES TIMEOUT 300)
+endif()
+spall_cli_test(plot_scripts_without_matplotlib
+  --stderr [=[^plot_compare\.py: NO PLOT MADE: matplotlib is not installed for .*python.*. run the script with an interpreter that has it]=]
+  --stderr [=[^plot_sweep\.py: NO PLOT MADE: matplotlib is not installed]=]
+  --stderr [=[^plot_material_point\.py: NO PLOT MADE: matplotlib is not installed]=]
+  --stderr [=[^plot_cracks\.py: NO PLOT MADE: matplotlib is not installed]=]
+  -- bash -c [=[mkdir -p fake/matplotlib
+echo 'raise ImportError("matplotlib hidden by the test")' > fake/matplotlib/__init__.py
+for script in plot_compare plot_sweep plot_material_point plot_cracks
+do
+  PYTHONPATH=fake python3 "$0/$script.py" .
+  status=$?
+  if [ $status -ne 1 ]
+  then
+    echo "$script.py: exit status $status, expected 1"
+    exit 9
+  fi
+done
+exit 0]=] ${CMAKE_SOURCE_DIR}/scripts)
+
+# A damage scene: the table has the dissipated energy and the damaged
+# volume of each run (the bar with the viscous damage model of the 48 MPa
+# concrete, damage on; the 1 m/s pulse stays below the damage threshold,
+# so both are 0, but written).
+spall_cli_test(compare_damage_columns
+  --copy ${SPALL}/good/compare_bar.prm
+  --file-matches compare-bar-output/compare.csv [=[,p0_reads,p1_reads,dissipated_energy \[J\],damaged_volume \[m\^3\],message$]=]
+  --file-matches compare-bar-output/compare.csv [=[^coupled,completed,.*,FE,FE,[0-9.e+-]+,[0-9.e+-]+,$]=]
+  --file-matches compare-bar-output/compare.csv [=[^efg,completed,.*,particles,particles,[0-9.e+-]+,[0-9.e+-]+,$]=]
+  --file-matches compare-bar-output/compare.md [=[\| dissipated energy \[J\] \| damaged volume \[m\^3\] \|$]=]
+  --file-matches compare-bar-output/fe/summary.json [=["damaged_volume": ]=]
+  -- env SPALL_PYTHON=/nonexistent ${BIN} compare compare_bar.prm
+     --set "Material/Model name=viscous damage"
+     --set "Material/Viscous damage/Preset=hanchak 48 MPa"
+     --set "Effects/Damage=true")
+set_tests_properties(cli/compare_damage_columns PROPERTIES TIMEOUT 300)
 
 # A cylinder region: fe and coupled cannot mesh it (an input error of theirs
 # only), efg runs. Exit 2, the two failed rows with the message, the efg row

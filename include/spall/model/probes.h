@@ -5,6 +5,7 @@
 
 #include <spall/model/model.h>
 
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -33,6 +34,16 @@ namespace Spall
     size() const
     {
       return probes.size();
+    }
+
+    /**
+     * What probe @p p reads: "FE" (inside the FE mesh, the overlap band
+     * included) or "particles".
+     */
+    std::string
+    reads(const unsigned int p) const
+    {
+      return probes[p].cell >= 0 ? "FE" : "particles";
     }
 
     /**
