@@ -245,7 +245,8 @@ namespace Spall
       const double total = seconds(now - start_wall_time);
       char         buffer[64];
       std::snprintf(buffer, sizeof(buffer), " (%.1f s)", total);
-      out << "Total wall time " << hms(total) << buffer << std::endl;
+      // The run's total (set-up included) is the run's to say.
+      out << "Step loop wall time " << hms(total) << buffer << std::endl;
     }
   } // namespace Output
 } // namespace Spall

@@ -252,7 +252,8 @@ namespace Spall
   template <int dim>
   void
   Simulation<dim>::write_summary(const std::string &status,
-                                 const std::string &message)
+                                 const std::string &message,
+                                 const double       wall_time)
   {
     const auto        &clock = integrator->clock();
     const auto        &e     = integrator->energies();
@@ -345,10 +346,7 @@ namespace Spall
     summary.set("n_threads",
                 static_cast<unsigned int>(tbb::global_control::active_value(
                   tbb::global_control::max_allowed_parallelism)));
-    const double wall = std::chrono::duration<double>(
-                          std::chrono::steady_clock::now() - start_time)
-                          .count();
-    summary.set("wall_time", wall);
+    summary.set("wall_time", wall_time);
     summary.set("peak_memory_bytes",
                 dealii::Utilities::MPI::sum(Memory::peak_resident_set_bytes(),
                                             communicator));
@@ -376,7 +374,8 @@ namespace Spall
   template void Simulation<dim>::write_statistics();                \
   template void Simulation<dim>::write_output(const double);        \
   template void Simulation<dim>::write_summary(const std::string &, \
-                                               const std::string &);
+                                               const std::string &, \
+                                               const double);
   SPALL_INSTANTIATE(INSTANTIATE)
 #undef INSTANTIATE
 } // namespace Spall

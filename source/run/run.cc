@@ -7,6 +7,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -100,6 +101,17 @@ namespace Spall
 
 
   template <int dim>
+  double
+  Simulation<dim>::elapsed() const
+  {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                         start_time)
+      .count();
+  }
+
+
+
+  template <int dim>
   void
   Simulation<dim>::setup()
   {
@@ -130,6 +142,7 @@ namespace Spall
   Simulation<dim>::run()
   {
     start_output();
+    const auto loop_start = std::chrono::steady_clock::now();
     integrator->start();
     std::unique_ptr<Output::Progress> progress;
     if (!output_parameters.test_mode)
@@ -202,13 +215,29 @@ namespace Spall
         write_output(clock.t);
       }
 
-    write_summary(status, message);
+    const double loop_time = std::chrono::duration<double>(
+                               std::chrono::steady_clock::now() - loop_start)
+                               .count();
+    const double wall_time = elapsed();
+    write_summary(status, message, wall_time);
     if (!output_parameters.test_mode)
       timer.print_summary();
     out << "  " << status << ": " << clock.step << " steps to t = " << clock.t
         << " s, energy balance error " << loop.energies().error << "\n"
         << "  output in " << std::filesystem::absolute(directory).string()
         << "\n";
+    if (!output_parameters.test_mode)
+      {
+        char line[160];
+        std::snprintf(line,
+                      sizeof(line),
+                      "Total wall time %.3f s (the whole run, as "
+                      "summary.json's wall_time), of which the step loop "
+                      "%.3f s\n",
+                      wall_time,
+                      loop_time);
+        out << line;
+      }
     return {status, message, directory};
   }
 

@@ -634,7 +634,7 @@ namespace
     EXPECT_LE(count(text, '\n'), 13u);
     EXPECT_NE(text.find("t = 2.000e-04 s (100.0 %)  step 1000  "),
               std::string::npos);
-    EXPECT_NE(text.find("Total wall time 0:00:00"), std::string::npos);
+    EXPECT_NE(text.find("Step loop wall time 0:00:00"), std::string::npos);
   }
 
 
@@ -663,7 +663,7 @@ namespace
     EXPECT_NE(text.find("\rt = 1.000e+00 s (100.0 %)  step 1000"),
               std::string::npos);
     EXPECT_EQ(count(text, '\n'), 2u);
-    EXPECT_NE(text.find("Total wall time"), std::string::npos);
+    EXPECT_NE(text.find("Step loop wall time"), std::string::npos);
 
     EXPECT_THROW(Progress(0., out, 0), std::invalid_argument);
     // A stream that is not std::cout is no terminal unless forced.

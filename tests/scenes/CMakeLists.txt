@@ -153,6 +153,23 @@ spall_bad_scene(pressure_of_x 28
   [=[: Boundary conditions/Pressure/Function expression: ]=]
   [=[in the names t,P,e,pi \(a function of time only: x, y and z are not available]=])
 
+# The screen's total wall time is the whole run's, the number of
+# summary.json (to the 1 ms printed), and the step loop's is said apart.
+spall_cli_test(total_wall_time
+  --copy ${SPALL}/good/small_box.prm
+  --stdout [=[^Step loop wall time 0:00:00 \([0-9.]+ s\)$]=]
+  --stdout [=[^Total wall time [0-9.]+ s \(the whole run, as summary\.json's wall_time\), of which the step loop [0-9.]+ s$]=]
+  -- bash -c [=["$0" --set "Output/Test mode=false" small_box.prm > screen.txt || exit
+cat screen.txt
+python3 - <<'END'
+import json, re, sys
+screen = open("screen.txt").read()
+m = re.search(r"^Total wall time ([0-9.]+) s .* the step loop ([0-9.]+) s$", screen, re.M)
+wall = json.load(open("small-box-output/summary.json"))["wall_time"]
+if not m or abs(float(m.group(1)) - wall) > 5.1e-4 or not float(m.group(2)) <= float(m.group(1)):
+    sys.exit("screen %s, summary.json wall_time %s" % (m and m.groups(), wall))
+END]=] ${BIN})
+
 # The energy balance error of the first levels of a pressure ramp (the
 # user guide's minimal scene, a row per step): 0 at step 0, and 0 at step
 # 1, where the ramp's first work is not booked yet (it read 1 before); from

@@ -67,7 +67,9 @@ namespace Spall
 
       /**
        * Print the final state (on a terminal: rewrite the line, then end it),
-       * then the total wall time. Later calls do nothing.
+       * then the wall time since construction ("Step loop wall time
+       * 0:00:01 (0.4 s)": the run constructs it when its loop starts).
+       * Later calls do nothing.
        */
       void finish();
 

@@ -58,6 +58,8 @@ namespace Spall
     void parse_parameters();
     /** The model and its probes, with the start-up lines. */
     void create_model();
+    /** Seconds since the run was constructed (the set-up's start). */
+    double elapsed() const;
 
     // Outputs, in postprocess.cc.
     /** The output directory, the input copy, statistics and probe files. */
@@ -68,8 +70,10 @@ namespace Spall
     void write_statistics();
     /** The VTU files of time @p t and the .pvd record. */
     void write_output(const double t);
-    /** summary.json. */
-    void write_summary(const std::string &status, const std::string &message);
+    /** summary.json, with @p wall_time (units: s) as the run's. */
+    void write_summary(const std::string &status,
+                       const std::string &message,
+                       const double       wall_time);
     /** The projectile's penetration and perforation at this level. */
     void record_impact();
 
