@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <regex>
@@ -449,6 +451,144 @@ namespace Spall
       const double p = pressure_function->value(dealii::Point<1>());
       for (const auto &entry : unit_load)
         force[entry.first] += p * entry.second;
+    }
+
+
+
+    std::string
+    LoadDuration::description() const
+    {
+      std::ostringstream text;
+      text << std::setprecision(3);
+      if (entry.empty())
+        text << "no prescribed load that varies in time";
+      else if (duration == 0)
+        text << load << " applied as a step";
+      else
+        text << load << (pulse ? " pulse of " : " rise time ") << duration
+             << " s";
+      return text.str();
+    }
+
+
+
+    Warnings
+    LoadDuration::plausibility_warnings(const double       dt,
+                                        const unsigned int minimum_steps) const
+    {
+      Warnings warnings;
+      // A step has no time scale to resolve.
+      if (entry.empty() || duration == 0 || duration >= minimum_steps * dt)
+        return warnings;
+      std::ostringstream message;
+      message << std::setprecision(3) << "the " << description()
+              << " is resolved by " << duration / dt << " time steps of " << dt
+              << " s; the usual resolution is at least " << minimum_steps
+              << " steps per load duration: lengthen the load or set a "
+                 "smaller Time/Time step";
+      warnings.emplace_back(entry, message.str());
+      return warnings;
+    }
+
+
+
+    template <int dim>
+    LoadDuration
+    BoundaryConditions<dim>::load_duration(const double end_time,
+                                           const double dt) const
+    {
+      LoadDuration      result;
+      const std::string bc = "Boundary conditions/";
+      // The magnitude of the load at time t.
+      std::function<double(double)>   magnitude;
+      std::vector<dealii::Point<dim>> points;
+      if (pressure_function)
+        {
+          result.entry = bc + "Pressure/Function expression";
+          result.load  = "pressure";
+          magnitude    = [this](const double t) {
+            pressure_function->set_time(t);
+            return std::abs(pressure_function->value(dealii::Point<1>()));
+          };
+        }
+      else if (prescribed_velocity)
+        {
+          result.entry = bc + "Prescribed velocity/Function expression";
+          result.load  = "prescribed velocity";
+          std::vector<dealii::Point<dim>> all;
+          for (const auto *source : sources)
+            for (const auto &point :
+                 source->constraint_points(parameters.velocity))
+              all.push_back(point.location);
+          const std::size_t stride = std::max<std::size_t>(1, all.size() / 64);
+          for (std::size_t i = 0; i < all.size(); i += stride)
+            points.push_back(all[i]);
+          magnitude = [this, &points](const double t) {
+            prescribed_velocity->set_time(t);
+            double largest = 0;
+            for (const auto &x : points)
+              {
+                double v2 = 0;
+                for (unsigned int d = 0; d < dim; ++d)
+                  if (parameters.velocity_components[d])
+                    v2 += std::pow(prescribed_velocity->value(x, d), 2);
+                largest = std::max(largest, std::sqrt(v2));
+              }
+            return largest;
+          };
+        }
+      else
+        return result;
+
+      const unsigned int n = static_cast<unsigned int>(
+        std::clamp(std::ceil(4 * end_time / dt), 1000., 1e5));
+      std::vector<double> g(n + 1);
+      double              largest = 0;
+      for (unsigned int k = 0; k <= n; ++k)
+        {
+          g[k]    = magnitude(end_time * k / n);
+          largest = std::max(largest, g[k]);
+        }
+      if (!(largest > 0))
+        {
+          result.entry.clear();
+          return result;
+        }
+      // Where the magnitude crosses @p level between the sample times of
+      // @p below and @p above (either order).
+      const auto crossing = [&](const unsigned int below,
+                                const unsigned int above,
+                                const double       level) {
+        double t_below = end_time * below / n, t_above = end_time * above / n;
+        for (unsigned int i = 0; i < 50; ++i)
+          {
+            const double t = 0.5 * (t_below + t_above);
+            (magnitude(t) > level ? t_above : t_below) = t;
+          }
+        return t_above;
+      };
+      const double acting = 1e-6 * largest;
+      unsigned int first = 0, last = n;
+      while (g[first] <= acting)
+        ++first;
+      while (g[last] <= acting)
+        --last;
+      const double start = first == 0 ? 0. : crossing(first - 1, first, acting);
+      result.pulse       = last < n;
+      if (result.pulse)
+        result.duration = crossing(last + 1, last, acting) - start;
+      else
+        {
+          const double near_peak = (1 - 1e-3) * largest;
+          unsigned int peak      = first;
+          while (g[peak] < near_peak)
+            ++peak;
+          // Within one sample of the start: a step.
+          result.duration = peak <= first + 1
+                              ? 0.
+                              : crossing(peak - 1, peak, near_peak) - start;
+        }
+      return result;
     }
 
 

@@ -68,6 +68,34 @@ namespace Spall
 
 
     void
+    ElasticConstants::check_plausibility(Warnings          &warnings,
+                                         const std::string &density_entry,
+                                         const std::string &youngs_entry,
+                                         const std::string &poisson_entry) const
+    {
+      namespace R = ConcreteRange;
+      const struct
+      {
+        const std::string &entry;
+        double             value;
+        const double      *range;
+        const char        *unit;
+      } checks[] = {{density_entry, density, R::density, "kg/m^3"},
+                    {youngs_entry, youngs_modulus, R::youngs_modulus, "Pa"},
+                    {poisson_entry, poissons_ratio, R::poissons_ratio, ""}};
+      for (const auto &c : checks)
+        check_usual_range(warnings,
+                          c.entry,
+                          c.value,
+                          c.range[0],
+                          c.range[1],
+                          c.unit,
+                          "concrete");
+    }
+
+
+
+    void
     ElasticConstants::compute_lame_constants()
     {
       mu     = youngs_modulus / (2. * (1. + poissons_ratio));
@@ -105,6 +133,19 @@ namespace Spall
     ElasticModel::reference_density() const
     {
       return constants.density;
+    }
+
+
+
+    Warnings
+    ElasticModel::plausibility_warnings() const
+    {
+      Warnings warnings;
+      constants.check_plausibility(warnings,
+                                   "Density",
+                                   "Young's modulus",
+                                   "Poisson's ratio");
+      return warnings;
     }
   } // namespace Material
 } // namespace Spall

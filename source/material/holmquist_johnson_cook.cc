@@ -480,6 +480,30 @@ namespace Spall
 
 
 
+    Warnings
+    HolmquistJohnsonCook::plausibility_warnings() const
+    {
+      namespace R = ConcreteRange;
+      Warnings                                      warnings;
+      const std::pair<const char *, const double *> checks[] = {
+        {"Density", R::density},
+        {"Shear modulus", R::shear_modulus},
+        {"fc", R::compressive_strength},
+        {"T", R::tensile_strength}};
+      const double values[] = {c.density, c.shear_modulus, c.fc, c.T};
+      for (unsigned int i = 0; i < 4; ++i)
+        check_usual_range(warnings,
+                          checks[i].first,
+                          values[i],
+                          checks[i].second[0],
+                          checks[i].second[1],
+                          i == 0 ? "kg/m^3" : "Pa",
+                          "concrete");
+      return warnings;
+    }
+
+
+
     void
     HolmquistJohnsonCook::set_effects(const Effects &effects)
     {

@@ -224,6 +224,18 @@ namespace Spall
 
 
 
+    Warnings
+    plausibility_warnings(const Interface &model, const std::string &name)
+    {
+      const std::string path = "Material/" + subsection_name(name) + "/";
+      Warnings          warnings;
+      for (const InputError &w : model.plausibility_warnings())
+        warnings.emplace_back(path + w.entry(), w.what());
+      return warnings;
+    }
+
+
+
     double
     Interface::reference_wave_speed() const
     {

@@ -338,6 +338,30 @@ namespace Spall
 
 
 
+    Warnings
+    ViscousDamage::plausibility_warnings() const
+    {
+      ElasticConstants elastic;
+      elastic.density        = params.density;
+      elastic.youngs_modulus = params.youngs_modulus;
+      elastic.poissons_ratio = params.poissons_ratio;
+      Warnings warnings;
+      elastic.check_plausibility(warnings,
+                                 density_entry,
+                                 youngs_entry,
+                                 poisson_entry);
+      check_usual_range(warnings,
+                        tensile_entry,
+                        params.tensile_strength,
+                        ConcreteRange::tensile_strength[0],
+                        ConcreteRange::tensile_strength[1],
+                        "Pa",
+                        "concrete");
+      return warnings;
+    }
+
+
+
     void
     ViscousDamage::parse_parameters(dealii::ParameterHandler &prm)
     {

@@ -58,6 +58,17 @@ namespace Spall
                           "Suppress wall-clock dependent output (timers, "
                           "progress) so that the printed numbers can be "
                           "compared across machines.");
+        prm.declare_entry("Strict",
+                          "false",
+                          dealii::Patterns::Bool(),
+                          "Make every plausibility warning an error: a "
+                          "material constant outside the usual range of "
+                          "concrete, fewer than 10 steps to the end time, a "
+                          "load duration resolved by fewer than 10 steps. "
+                          "With false they are printed (stderr, "
+                          "summary.json) and the run goes on; with true the "
+                          "first one stops it as invalid input (exit "
+                          "status 1, nothing written).");
       }
       prm.leave_subsection();
     }
@@ -79,6 +90,7 @@ namespace Spall
         write_particles  = prm.get_bool("Write particles");
         write_fe_mesh    = prm.get_bool("Write FE mesh");
         test_mode        = prm.get_bool("Test mode");
+        strict           = prm.get_bool("Strict");
         probe_points.clear();
         for (const std::string &p :
              dealii::Utilities::split_string_list(prm.get("Probe points"), ';'))

@@ -291,6 +291,7 @@ namespace Spall
           reads.push_back(probes->reads(p));
         summary.set("probe_reads", reads);
       }
+    summary.set("warnings", warnings);
     summary.set("n_steps", clock.step);
     summary.set("simulated_time", clock.t);
     summary.set("time_step", clock.dt);

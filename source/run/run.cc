@@ -18,9 +18,11 @@ namespace Spall
   template <int dim>
   Simulation<dim>::Simulation(const Scene   &scene,
                               std::ostream  &out,
-                              const MPI_Comm communicator)
+                              const MPI_Comm communicator,
+                              std::ostream  &warnings)
     : scene(scene)
     , out(out)
+    , warnings_out(warnings)
     , communicator(communicator)
     , root(dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
     // CPU times too: on a shared machine the wall time of a phase includes
@@ -101,12 +103,63 @@ namespace Spall
 
 
   template <int dim>
+  void
+  Simulation<dim>::warn(const Warnings &found)
+  {
+    for (const InputError &w : found)
+      {
+        if (output_parameters.strict)
+          throw InputError(w.entry(),
+                           std::string(w.what()) +
+                             " (an error because Output/Strict = true)");
+        warnings_out << "spall: warning: " << scene.location(w.entry()) << ": "
+                     << w.entry() << ": " << w.what() << "\n";
+        warnings.push_back(w.entry() + ": " + w.what());
+      }
+  }
+
+
+
+  template <int dim>
   double
   Simulation<dim>::elapsed() const
   {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() -
                                          start_time)
       .count();
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::report_time_step()
+  {
+    // Fewer steps than this to the end time or per load duration resolve
+    // nothing: a unit slip or a load far shorter than the step.
+    constexpr unsigned int minimum_steps = 10;
+    const double           dt            = integrator->clock().dt;
+    const double           wave_speed    = material->reference_wave_speed();
+    out << "  P-wave speed " << wave_speed << " m/s; time step " << dt
+        << " s (stable " << integrator->stable_time_step << " s), "
+        << time_parameters.n_steps(dt) << " steps to "
+        << time_parameters.end_time << " s\n";
+    Constraints::LoadDuration load =
+      model->boundary_conditions().load_duration(time_parameters.end_time, dt);
+    // A prescribed velocity is sampled at each rank's own boundary points.
+    load.duration = dealii::Utilities::MPI::max(load.duration, communicator);
+    load.pulse =
+      dealii::Utilities::MPI::max(int(load.pulse), communicator) != 0;
+    std::ostringstream line;
+    line << std::setprecision(3) << "  load: " << load.description();
+    if (load.duration > 0)
+      line << ", " << load.duration / dt << " steps per load duration";
+    out << line.str() << "\n";
+    Warnings found =
+      time_parameters.plausibility_warnings(dt, wave_speed, minimum_steps);
+    const Warnings of_load = load.plausibility_warnings(dt, minimum_steps);
+    found.insert(found.end(), of_load.begin(), of_load.end());
+    warn(found);
   }
 
 
@@ -123,16 +176,14 @@ namespace Spall
         << ", discretization " << scene.discretization() << ", material "
         << material_name << "\n"
         << "  " << effects.banner() << "\n";
+    // Before the model is built: a strict run stops at once.
+    warn(Material::plausibility_warnings(*material, material_name));
     create_model();
 
     integrator = std::make_unique<Time::CentralDifference<dim>>(
       *model, time_parameters, effects.gravity ? &gravity : nullptr, timer);
     integrator->choose_time_step();
-    const double dt = integrator->clock().dt;
-    out << "  time step " << dt << " s (stable " << integrator->stable_time_step
-        << " s), "
-        << "about " << std::ceil(time_parameters.end_time / dt) << " steps to "
-        << time_parameters.end_time << " s\n";
+    report_time_step();
   }
 
 
@@ -247,7 +298,8 @@ namespace Spall
   run_scene(const Scene   &scene,
             const bool     validate_only,
             std::ostream  &out,
-            const MPI_Comm communicator)
+            const MPI_Comm communicator,
+            std::ostream  &warnings)
   {
     auto go = [&](auto run) -> RunResult {
       run->setup();
@@ -256,13 +308,15 @@ namespace Spall
       return run->run();
     };
     // Only rank 0 talks.
-    std::ostream  silent(nullptr);
-    std::ostream &talk =
-      dealii::Utilities::MPI::this_mpi_process(communicator) == 0 ? out
-                                                                  : silent;
+    std::ostream silent(nullptr);
+    const bool   root =
+      dealii::Utilities::MPI::this_mpi_process(communicator) == 0;
+    std::ostream &talk = root ? out : silent;
+    std::ostream &warn = root ? warnings : silent;
     if (scene.dimension() == 2)
-      return go(std::make_unique<Simulation<2>>(scene, talk, communicator));
-    return go(std::make_unique<Simulation<3>>(scene, talk, communicator));
+      return go(
+        std::make_unique<Simulation<2>>(scene, talk, communicator, warn));
+    return go(std::make_unique<Simulation<3>>(scene, talk, communicator, warn));
   }
 
 

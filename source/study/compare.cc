@@ -654,7 +654,7 @@ namespace Spall
           {
             scenes.emplace_back();
             scenes.back() = std::make_unique<Scene>(scene_file, run_overrides);
-            run_scene(*scenes.back(), true, silent);
+            run_scene(*scenes.back(), true, silent, MPI_COMM_WORLD, silent);
             out << "  " << d << ": valid\n";
           }
         catch (const InputError &e)

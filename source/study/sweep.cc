@@ -519,7 +519,7 @@ namespace Spall
       {
         try
           {
-            run_scene(*scenes[0], true, silent, MPI_COMM_SELF);
+            run_scene(*scenes[0], true, silent, MPI_COMM_SELF, silent);
           }
         catch (const InputError &e)
           {

@@ -1,7 +1,9 @@
 #include <spall/base/input_error.h>
 #include <spall/time/time_parameters.h>
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace Spall
 {
@@ -99,6 +101,47 @@ namespace Spall
         eigenvalue_iterations = prm.get_integer("Eigenvalue iterations");
       }
       prm.leave_subsection();
+    }
+
+
+
+    unsigned long
+    Parameters::n_steps(const double dt) const
+    {
+      // The last step is shortened to end at the end time; a ratio within
+      // round-off of an integer is that integer.
+      return static_cast<unsigned long>(
+        std::max(1., std::ceil(end_time / dt * (1 - 1e-12))));
+    }
+
+
+
+    Warnings
+    Parameters::plausibility_warnings(const double       dt,
+                                      const double       wave_speed,
+                                      const unsigned int minimum_steps) const
+    {
+      Warnings            warnings;
+      const unsigned long n = n_steps(dt);
+      if (n >= minimum_steps)
+        return warnings;
+      std::ostringstream message;
+      message << "the run reaches the end time " << end_time << " s in " << n
+              << (n == 1 ? " step" : " steps") << " of " << dt
+              << " s; the usual resolution is at least " << minimum_steps
+              << " steps to the end time (hundreds or more). ";
+      if (fixed_time_step > 0)
+        message << "Set a smaller Time/Time step or a later end time";
+      else
+        message << "The automatic step follows from the P-wave speed "
+                << wave_speed
+                << " m/s and the particle or cell size: check the "
+                   "material's units (density in kg/m^3, moduli in Pa) or "
+                   "set a later end time";
+      warnings.emplace_back(fixed_time_step > 0 ? "Time/Time step"
+                                                : "Time/End time",
+                            message.str());
+      return warnings;
     }
   } // namespace Time
 } // namespace Spall

@@ -153,6 +153,94 @@ spall_bad_scene(pressure_of_x 28
   [=[: Boundary conditions/Pressure/Function expression: ]=]
   [=[in the names t,P,e,pi \(a function of time only: x, y and z are not available]=])
 
+# Issue 14: --validate states the P-wave speed (sqrt((lambda + 2 mu) / rho)
+# = 4031.98 m/s for E = 35.7 GPa, nu = 0.2, rho = 2440 kg/m^3), the stable
+# and the chosen step, the steps to the end time and the load's duration
+# in steps: the pulse of compare_bar.prm lasts T = 2.48e-5 s (to 1e-6 of
+# its peak, so 3 digits), at 1.123e-6 s per step about 22 of them.
+spall_cli_test(validate_banner
+  --copy ${SPALL}/good/compare_bar.prm
+  --stdout [=[^  P-wave speed 4031\.98 m/s. time step 1\.12[0-9]*e-06 s \(stable 1\.24[0-9]*e-06 s\), 98 steps to 0\.00011 s$]=]
+  --stdout [=[^  load: prescribed velocity pulse of 2\.48e-05 s, 22\.1 steps per load duration$]=]
+  --stdout [=[^compare_bar\.prm: valid$]=]
+  --no-output compare-bar-output
+  -- ${BIN} --validate compare_bar.prm)
+spall_cli_test(validate_banner_no_load
+  --copy ${SPALL}/good/small_box.prm
+  --stdout [=[^  P-wave speed 4031\.98 m/s. time step 1\.939[0-9]*e-06 s \(stable 2\.154[0-9]*e-06 s\), 52 steps to 0\.0001 s$]=]
+  --stdout [=[^  load: no prescribed load that varies in time$]=]
+  --no-output small-box-output
+  -- ${BIN} --validate small_box.prm)
+
+# A load held on after its ramp: its rise time (the minimal scene's
+# p min(t / T, 1) with T = 5e-5 s, to within 0.1 % of its peak: 4.995e-5
+# s, 20.7 steps of 2.414e-6 s).
+spall_cli_test(validate_banner_rise_time
+  --copy ${SPALL}/good/minimal.prm
+  --stdout [=[^  load: pressure rise time 4\.99e-05 s, 20\.7 steps per load duration$]=]
+  --no-output minimal-output
+  -- ${BIN} --validate minimal.prm)
+
+# Implausible input runs with a warning naming the entry and the usual
+# range, and Output/Strict = true makes it an error (exit 1, nothing
+# written). A density of 2.4 kg/m^3 set in the file (so located at its
+# line) ...
+set(SPALL_DENSITY_WARNING [=[Material/Linear elastic/Density: 2\.4 kg/m\^3 is outside the usual range for concrete, 1500 to 3500 kg/m\^3]=])
+spall_cli_test(implausible_density
+  --copy ${SPALL}/bad/density_unit_slip.prm
+  --stderr "^spall: warning: density_unit_slip\\.prm:19: ${SPALL_DENSITY_WARNING}$"
+  --stdout [=[^density_unit_slip\.prm: valid$]=]
+  --no-output density-unit-slip-output
+  -- ${BIN} --validate density_unit_slip.prm)
+spall_cli_test(implausible_density_strict
+  --copy ${SPALL}/bad/density_unit_slip.prm --exit 1
+  --stderr "^spall: error: density_unit_slip\\.prm:19: ${SPALL_DENSITY_WARNING} \\(an error because Output/Strict = true\\)$"
+  --no-output density-unit-slip-output
+  -- ${BIN} --set "Output/Strict=true" density_unit_slip.prm)
+# ... and the run writes the warning into its summary.
+spall_cli_test(implausible_density_summary
+  --copy ${SPALL}/bad/density_unit_slip.prm
+  --file-matches density-unit-slip-output/summary.json "\"warnings\": \\[\"${SPALL_DENSITY_WARNING}\"\\]"
+  --file-matches density-unit-slip-output/summary.json [=["status": "completed"]=]
+  -- ${BIN} --set "Time/End time=1e-6" density_unit_slip.prm)
+# The modulus, Poisson's ratio, a strength and a step count of 1 (End time
+# 1e-6 s at a stable step of about 2e-6 s), each set with --set on the
+# tiny cube: a warning, and with Strict an error.
+function(spall_implausible name entry message)
+  spall_cli_test(implausible_${name}
+    --copy ${SPALL}/good/small_box.prm
+    --stderr "^spall: warning: --set: ${entry}: ${message}"
+    --stdout [=[^small_box\.prm: valid$]=]
+    --no-output small-box-output
+    -- ${BIN} --validate ${ARGN} small_box.prm)
+  spall_cli_test(implausible_${name}_strict
+    --copy ${SPALL}/good/small_box.prm --exit 1
+    --stderr "^spall: error: --set: ${entry}: ${message}.* \\(an error because Output/Strict = true\\)$"
+    --no-output small-box-output
+    -- ${BIN} --validate ${ARGN} --set "Output/Strict=true" small_box.prm)
+endfunction()
+spall_implausible(modulus [=[Material/Linear elastic/Young's modulus]=]
+  [=[30 Pa is outside the usual range for concrete, 1e\+09 to 1e\+11 Pa]=]
+  --set "Material/Linear elastic/Young's modulus=30")
+spall_implausible(poissons_ratio [=[Material/Linear elastic/Poisson's ratio]=]
+  [=[0\.45 is outside the usual range for concrete, 0\.05 to 0\.35]=]
+  --set "Material/Linear elastic/Poisson's ratio=0.45")
+spall_implausible(strength [=[Material/Holmquist johnson cook/fc]=]
+  [=[4\.8e\+10 Pa is outside the usual range for concrete, 5e\+06 to 3e\+08 Pa]=]
+  --set "Material/Model name=holmquist johnson cook"
+  --set "Material/Holmquist johnson cook/fc=48e9")
+spall_implausible(tensile_strength [=[Material/Holmquist johnson cook/T]=]
+  [=[4e\+07 Pa is outside the usual range for concrete, 500000 to 2e\+07 Pa]=]
+  --set "Material/Model name=holmquist johnson cook"
+  --set "Material/Holmquist johnson cook/T=4e7")
+spall_implausible(one_step [=[Time/End time]=]
+  [=[the run reaches the end time 1e-06 s in 1 step of 1\.939[0-9]*e-06 s. the usual resolution is at least 10 steps to the end time \(hundreds or more\)\. The automatic step follows from the P-wave speed 4031\.98 m/s]=]
+  --set "Time/End time=1e-6")
+spall_implausible(short_load
+  [=[Boundary conditions/Prescribed velocity/Function expression]=]
+  [=[the prescribed velocity pulse of 5e-06 s is resolved by 2\.58 time steps of 1\.94e-06 s. the usual resolution is at least 10 steps per load duration]=]
+  --set "Boundary conditions/Velocity boundaries=0"
+  --set "Boundary conditions/Prescribed velocity/Function expression=if(t < 5e-6, 1, 0)$<SEMICOLON> 0$<SEMICOLON> 0")
 # The screen's total wall time is the whole run's, the number of
 # summary.json (to the 1 ms printed), and the step loop's is said apart.
 spall_cli_test(total_wall_time

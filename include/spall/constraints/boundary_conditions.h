@@ -6,6 +6,7 @@
 
 #include <spall/base/config.h>
 #include <spall/base/idealization.h>
+#include <spall/base/plausibility.h>
 #include <spall/constraints/velocity_constraints.h>
 
 #include <memory>
@@ -35,6 +36,35 @@ namespace Spall
       static void declare_parameters(dealii::ParameterHandler &prm);
       void        parse_parameters(dealii::ParameterHandler &prm,
                                    const unsigned int        dim);
+    };
+
+    /**
+     * The time a scene's prescribed load acts, which the time step must
+     * resolve (BoundaryConditions::load_duration()).
+     */
+    struct LoadDuration
+    {
+      /** The entry of the load's expression; empty without a load. */
+      std::string entry;
+      /** "pressure" or "prescribed velocity". */
+      std::string load;
+      /**
+       * Whether the load ends before the end time (a pulse: duration is
+       * its length) or not (duration is its rise time).
+       */
+      bool pulse = false;
+      /** Units: s; 0 without a load that varies in time. */
+      double duration = 0;
+
+      /** "pressure pulse of 5e-05 s" or "pressure rise of ...". */
+      std::string description() const;
+
+      /**
+       * A warning naming the entry when the time step @p dt (units: s)
+       * resolves the duration with fewer than @p minimum_steps steps.
+       */
+      Warnings plausibility_warnings(const double       dt,
+                                     const unsigned int minimum_steps) const;
     };
 
     /** A point where an essential condition can act on the velocity. */
@@ -118,6 +148,20 @@ namespace Spall
       /** Add the pressure load at time @p t to @p force. */
       void add_pressure_load(const double                         t,
                              std::vector<dealii::Tensor<1, dim>> &force) const;
+
+      /**
+       * The time scale of the load within [0, @p end_time]: of the
+       * pressure if there is one, otherwise of the prescribed velocity
+       * (its magnitude, the largest over up to 64 of its constraint
+       * points). The load acts while its magnitude exceeds 1e-6 of its
+       * largest; if that ends before @p end_time it is a pulse of that
+       * length, otherwise the duration is its rise time, from its start to
+       * where it first comes within 0.1 % of its largest. Sampled at
+       * intervals of at most @p dt / 4 (at least 1000, at most 1e5
+       * samples), the ends refined by bisection. Units: s. Duration 0:
+       * no prescribed load, or one that is zero throughout.
+       */
+      LoadDuration load_duration(const double end_time, const double dt) const;
 
       /** The initial velocity at reference position @p x, component @p d. */
       double initial_velocity(const dealii::Point<dim> &x,

@@ -53,6 +53,16 @@ namespace Spall
        */
       void compute_lame_constants();
 
+      /**
+       * Append the warnings of check_usual_range() for the three constants
+       * against the ranges of concrete, naming the entries @p density_entry,
+       * @p youngs_entry and @p poisson_entry.
+       */
+      void check_plausibility(Warnings          &warnings,
+                              const std::string &density_entry,
+                              const std::string &youngs_entry,
+                              const std::string &poisson_entry) const;
+
       /** P-wave (constrained) modulus lambda + 2 mu. Units: Pa. */
       double
       p_wave_modulus() const
@@ -82,6 +92,12 @@ namespace Spall
 
       /** The density of the constants. Units: kg/m^3. */
       double reference_density() const override;
+
+      /**
+       * Density, Young's modulus and Poisson's ratio outside the usual
+       * ranges of concrete (Material::ConcreteRange).
+       */
+      Warnings plausibility_warnings() const override;
 
       /** The elastic constants read from the parameters. */
       const ElasticConstants &

@@ -142,6 +142,13 @@ namespace Spall
       std::vector<std::string> supported_effects() const override;
 
       /**
+       * Density, shear modulus, compressive strength fc and tensile
+       * strength T outside the usual ranges of concrete
+       * (Material::ConcreteRange).
+       */
+      Warnings plausibility_warnings() const override;
+
+      /**
        * Remember which effects are on; this fixes the state layout. Throws
        * std::runtime_error if "rate effect" is on without "damage": the rate
        * term scales the strength, which only exists with damage on.

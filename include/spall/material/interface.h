@@ -5,6 +5,7 @@
 #include <deal.II/base/tensor.h>
 
 #include <spall/base/config.h>
+#include <spall/base/plausibility.h>
 
 #include <functional>
 #include <memory>
@@ -144,6 +145,19 @@ namespace Spall
       virtual void
       set_effects(const Effects & /*effects*/)
       {}
+
+      /**
+       * Warnings for parameters that are valid but outside the range usual
+       * for the material the model describes (check_usual_range()), each
+       * naming its entry relative to the model's subsection, as the errors
+       * of parse_parameters() do. Called after parse_parameters(). The
+       * default has none.
+       */
+      virtual Warnings
+      plausibility_warnings() const
+      {
+        return {};
+      }
     };
 
     /**
@@ -175,7 +189,33 @@ namespace Spall
 
     /** Names of all registered models. */
     std::vector<std::string> registered_model_names();
-  } // namespace Material
+
+    /**
+     * The plausibility_warnings() of @p model, the model named @p name in
+     * subsection "Material", with their entries prefixed by the model's
+     * subsection path ("Material/Linear elastic/Density").
+     */
+    Warnings plausibility_warnings(const Interface   &model,
+                                   const std::string &name);
+
+    /**
+     * The usual ranges of concrete, which the models' plausibility
+     * warnings use. Units: kg/m^3, Pa; Poisson's ratio dimensionless.
+     */
+    namespace ConcreteRange
+    {
+      constexpr double density[2]              = {1500., 3500.};
+      constexpr double youngs_modulus[2]       = {1e9, 1e11};
+      constexpr double poissons_ratio[2]       = {0.05, 0.35};
+      constexpr double compressive_strength[2] = {5e6, 3e8};
+      constexpr double tensile_strength[2]     = {5e5, 2e7};
+      /**
+       * The shear modulus E / (2 (1 + nu)) over the ranges of E and nu
+       * above, rounded outwards.
+       */
+      constexpr double shear_modulus[2] = {3.5e8, 5e10};
+    } // namespace ConcreteRange
+  }   // namespace Material
 } // namespace Spall
 
 /**

@@ -136,6 +136,12 @@ namespace Spall
       /** "damage", "rate effect", "pressure function". */
       std::vector<std::string> supported_effects() const override;
 
+      /**
+       * Density, Young's modulus, Poisson's ratio and the tensile strength
+       * outside the usual ranges of concrete (Material::ConcreteRange).
+       */
+      Warnings plausibility_warnings() const override;
+
       double reference_density() const override;
 
       /** 0, 3 or 4 (see the class documentation). */

@@ -5,7 +5,7 @@
 
 #include <spall/scene/scene.h>
 
-#include <iosfwd>
+#include <iostream>
 #include <string>
 
 namespace Spall
@@ -33,11 +33,18 @@ namespace Spall
    * must call this); rank 0 of it talks on @p out and writes the files that
    * are not per rank. A study that runs several scenes side by side gives
    * each rank MPI_COMM_SELF.
+   *
+   * Plausibility warnings (a material constant outside the usual range,
+   * too few steps to the end time or per load duration) go to
+   * @p warnings as "spall: warning: FILE:LINE: Entry: ..." lines (rank 0
+   * only) and into summary.json; with Output/Strict = true the first one
+   * is thrown as an InputError instead.
    */
   RunResult run_scene(const Scene   &scene,
                       const bool     validate_only,
                       std::ostream  &out,
-                      const MPI_Comm communicator = MPI_COMM_WORLD);
+                      const MPI_Comm communicator = MPI_COMM_WORLD,
+                      std::ostream  &warnings     = std::cerr);
 } // namespace Spall
 
 #endif

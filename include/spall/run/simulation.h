@@ -20,6 +20,7 @@
 #include <iosfwd>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace Spall
 {
@@ -37,11 +38,13 @@ namespace Spall
   public:
     /**
      * A run of @p scene on the ranks of @p communicator, talking on @p out
-     * (give every rank but the first a silent stream).
+     * and warning on @p warnings (give every rank but the first silent
+     * streams).
      */
     Simulation(const Scene   &scene,
                std::ostream  &out,
-               const MPI_Comm communicator);
+               const MPI_Comm communicator,
+               std::ostream  &warnings);
 
     /**
      * Parse the scene, build the model and choose the time step; throws
@@ -58,6 +61,18 @@ namespace Spall
     void parse_parameters();
     /** The model and its probes, with the start-up lines. */
     void create_model();
+    /**
+     * The start-up lines of the time step: the P-wave speed, the stable
+     * and the chosen step, the steps to the end time and per load
+     * duration; and their plausibility warnings.
+     */
+    void report_time_step();
+    /**
+     * Print @p found ("spall: warning: FILE:LINE: Entry: ...") and keep
+     * them for summary.json; with Output/Strict = true throw the first as
+     * an InputError instead.
+     */
+    void warn(const Warnings &found);
     /** Seconds since the run was constructed (the set-up's start). */
     double elapsed() const;
 
@@ -79,6 +94,9 @@ namespace Spall
 
     const Scene  &scene;
     std::ostream &out;
+    std::ostream &warnings_out;
+    /** The plausibility warnings printed, as "Entry: message". */
+    std::vector<std::string> warnings;
     /** The ranks this run is spread over. */
     const MPI_Comm communicator;
 

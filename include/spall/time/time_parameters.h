@@ -3,6 +3,8 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <spall/base/plausibility.h>
+
 namespace Spall
 {
   namespace Time
@@ -20,6 +22,19 @@ namespace Spall
 
       static void declare_parameters(dealii::ParameterHandler &prm);
       void        parse_parameters(dealii::ParameterHandler &prm);
+
+      /** Number of steps of @p dt (units: s) to the end time. */
+      unsigned long n_steps(const double dt) const;
+
+      /**
+       * A warning when the step @p dt (units: s) reaches the end time in
+       * fewer than @p minimum_steps steps: it names Time/Time step if the
+       * step is fixed, Time/End time otherwise, and the P-wave speed
+       * @p wave_speed (units: m/s) that set the stable step.
+       */
+      Warnings plausibility_warnings(const double       dt,
+                                     const double       wave_speed,
+                                     const unsigned int minimum_steps) const;
     };
   } // namespace Time
 } // namespace Spall
