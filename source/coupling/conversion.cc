@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <map>
 #include <sstream>
 
@@ -201,6 +202,35 @@ namespace Spall
       return std::clamp(1.0 - zone->depth(x) / overlap_width,
                         0.0,
                         1.0 - minimum_particle_weight);
+    }
+
+
+
+    template <int dim>
+    Warnings
+    Conversion<dim>::plausibility_warnings() const
+    {
+      // Above half, more of the zone is covered twice than is particles
+      // alone.
+      constexpr double largest_fraction = 0.5;
+      const double     fraction         = band_fraction;
+      Warnings         warnings;
+      if (fraction <= largest_fraction)
+        return warnings;
+      std::ostringstream message;
+      message << std::setprecision(3) << "the overlap band, " << overlap_width
+              << " m wide (" << n_band_cells << " of the zone's "
+              << n_zone_cells << " cells), takes " << 100 * fraction
+              << " % of the EFG zone's volume, where at most "
+              << 100 * largest_fraction
+              << " % is usual: most of the zone is then covered twice and "
+                 "little of it is particles alone. Enlarge the zone so that "
+                 "it reaches a band width beyond the region the particles "
+                 "must resolve, or set a narrower Coupling/Overlap width "
+                 "(its default is 2 x EFG/Dilation x the zone's cell size "
+                 "at the interface)";
+      warnings.emplace_back("Coupling/Overlap width", message.str());
+      return warnings;
     }
 
 
@@ -427,6 +457,15 @@ namespace Spall
                   subcell_data.boundary_quads.push_back(face);
               }
           }
+      double band = 0, all = 0;
+      for (unsigned int i = 0; i < result.particles.n_particles(); ++i)
+        {
+          all += result.particles.cell_measure[i];
+          if (result.particle_fe_weight[i] > 0)
+            band += result.particles.cell_measure[i];
+        }
+      result.band_fraction             = all > 0 ? band / all : 0;
+      result.n_zone_cells              = result.particles.n_particles();
       std::vector<Point<dim>> vertices = mesh.get_vertices();
       GridTools::delete_unused_vertices(vertices, cells, subcell_data);
       result.fe_mesh = std::make_unique<Triangulation<dim>>();

@@ -23,6 +23,67 @@
 
 namespace Spall
 {
+  namespace
+  {
+    /**
+     * Refuse a mesh (Region = mesh) with fewer than 2 cells across the
+     * smallest extent of the body's bounding box @p box, the cells being
+     * of about the median of @p cell_sizes (units: m): so coarse a mesh
+     * leaves the particles' supports uncovered or the elements unable to
+     * bend, and the errors that follow would blame something else.
+     */
+    template <int dim>
+    void
+    check_cells_across(const dealii::BoundingBox<dim> &box,
+                       std::vector<double>             cell_sizes,
+                       const EFG::GeometryParameters  &geometry)
+    {
+      if (cell_sizes.empty())
+        return;
+      unsigned int axis = 0;
+      for (unsigned int d = 1; d < dim; ++d)
+        if (box.side_length(d) < box.side_length(axis))
+          axis = d;
+      const double extent = box.side_length(axis);
+      auto         middle = cell_sizes.begin() + cell_sizes.size() / 2;
+      std::nth_element(cell_sizes.begin(), middle, cell_sizes.end());
+      const double h = *middle;
+      if (extent >= 2 * h)
+        return;
+      std::ostringstream message;
+      message << std::setprecision(3) << "the mesh of '" << geometry.mesh_file
+              << "'";
+      if (geometry.mesh_size > 0)
+        message << " (Mesh size " << geometry.mesh_size << " m)";
+      message << " has cells of about " << h
+              << " m (the median), more than half of the body's smallest "
+                 "extent, "
+              << extent << " m along " << char('x' + axis) << " (bounding box "
+              << point_string(box.get_boundary_points().first) << " to "
+              << point_string(box.get_boundary_points().second)
+              << "): fewer than 2 cells across it, which no particle "
+                 "support or element resolves; use a mesh size of at most "
+              << extent / 2 << " m (4 or more cells across are usual)";
+      throw InputError(geometry.mesh_size > 0 ? "Geometry/Mesh/Mesh size"
+                                              : "Geometry/Mesh/File name",
+                       message.str());
+    }
+
+
+
+    /** The bounding box of the cells of @p cloud (of their face points). */
+    template <int dim>
+    dealii::BoundingBox<dim>
+    cell_bounding_box(const EFG::ParticleCloud<dim> &cloud)
+    {
+      const auto &points =
+        cloud.face_point.empty() ? cloud.position : cloud.face_point;
+      return dealii::BoundingBox<dim>(points);
+    }
+  } // namespace
+
+
+
   Discretization
   parse_discretization(const std::string &name)
   {
@@ -139,8 +200,61 @@ namespace Spall
         velocity[i][d] = conditions->initial_velocity(positions[i], d);
     if (contact)
       velocity[contact->node()] = contact->projectile().initial_velocity();
+
+    // The bounding box, before the particles' faces are released.
+    std::vector<dealii::Point<dim>> corners(positions.begin(),
+                                            positions.begin() + n_fe_nodes);
+    if (particle_domain)
+      {
+        const auto box = cell_bounding_box(particle_domain->particles());
+        corners.push_back(box.get_boundary_points().first);
+        corners.push_back(box.get_boundary_points().second);
+      }
+    dealii::Point<dim> lower, upper;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        lower[d] = std::numeric_limits<double>::max();
+        upper[d] = -std::numeric_limits<double>::max();
+        for (const auto &x : corners)
+          {
+            lower[d] = std::min(lower[d], x[d]);
+            upper[d] = std::max(upper[d], x[d]);
+          }
+        lower[d] = -dealii::Utilities::MPI::max(-lower[d], communicator);
+        upper[d] = dealii::Utilities::MPI::max(upper[d], communicator);
+      }
+    reference_box = dealii::BoundingBox<dim>(std::make_pair(lower, upper));
+  }
+
+
+
+  template <int dim>
+  void
+  Model<dim>::release_setup_data()
+  {
     if (particle_domain)
       particle_domain->release_cell_faces();
+  }
+
+
+
+  template <int dim>
+  Warnings
+  Model<dim>::plausibility_warnings() const
+  {
+    return conversion ? conversion->plausibility_warnings() : Warnings();
+  }
+
+
+
+  template <int dim>
+  bool
+  Model<dim>::in_body(const dealii::Point<dim> &x) const
+  {
+    if (fe_domain && !fe_domain->shape_values_at({x}).row[0].empty())
+      return true;
+    return particle_domain &&
+           EFG::in_some_cell(particle_domain->particles(), x);
   }
 
 
@@ -202,6 +316,16 @@ namespace Spall
           {
             throw InputError("Geometry/Mesh/File name", e.what());
           }
+        std::vector<double> sizes;
+        for (const auto &cell : mesh.active_cell_iterators())
+          sizes.push_back(std::pow(cell->measure(), 1. / dim));
+        std::vector<dealii::Point<dim>> vertices;
+        for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+          if (mesh.get_used_vertices()[v])
+            vertices.push_back(mesh.get_vertices()[v]);
+        check_cells_across(dealii::BoundingBox<dim>(vertices),
+                           std::move(sizes),
+                           geometry);
       }
     else
       throw InputError("Geometry/Region",
@@ -221,13 +345,23 @@ namespace Spall
     const auto &efg  = parameters.efg;
     const auto  mode = parameters.discretization;
     if (mode == Discretization::efg)
-      particle_domain = std::make_unique<EFG::Subdomain<dim>>(
-        efg,
-        parameters.idealization,
-        material,
-        EFG::make_particle_cloud<dim>(parameters.geometry,
-                                      parameters.idealization,
-                                      efg.face_quadrature_points));
+      {
+        EFG::ParticleCloud<dim> cloud =
+          EFG::make_particle_cloud<dim>(parameters.geometry,
+                                        parameters.idealization,
+                                        efg.face_quadrature_points);
+        if (parameters.geometry.region == EFG::GeometryParameters::Region::mesh)
+          {
+            std::vector<double> sizes;
+            for (const double measure : cloud.cell_measure)
+              sizes.push_back(std::pow(measure, 1. / dim));
+            check_cells_across(cell_bounding_box(cloud),
+                               std::move(sizes),
+                               parameters.geometry);
+          }
+        particle_domain = std::make_unique<EFG::Subdomain<dim>>(
+          efg, parameters.idealization, material, std::move(cloud));
+      }
     else if (mode == Discretization::coupled)
       {
         conversion = std::make_unique<Coupling::Conversion<dim>>(
@@ -879,8 +1013,9 @@ namespace Spall
         << particle_domain->mean_neighbors() << " neighbours per particle";
     if (conversion)
       s << "; overlap band " << conversion->overlap_width << " m wide, "
-        << conversion->n_band_cells << " cells, " << n_coupling_constraints
-        << " coupling constraints";
+        << conversion->n_band_cells << " cells ("
+        << 100 * conversion->band_fraction << " % of the zone's volume), "
+        << n_coupling_constraints << " coupling constraints";
     s << "; volume " << total_volume() << " m^3, "
       << velocity_constraints.n_constraints() << " velocity constraints";
     return s.str();

@@ -28,28 +28,30 @@ namespace Spall
             probe.row  = fe_rows.row[p];
             probe.cell = fe_rows.cell[p];
           }
-        else if (particles)
+        else if (particles && model.in_body(points[p]))
           {
-            try
-              {
-                const auto rows = particles->shape_values_at({points[p]});
-                for (unsigned int k = rows.start[0]; k < rows.start[1]; ++k)
-                  probe.row.emplace_back(model.n_fe_nodes + rows.node[k],
-                                         rows.coefficient[k]);
-              }
-            catch (const InputError &e)
-              {
-                throw InputError("Output/Probe points",
-                                 "probe point " + point_string(points[p]) +
-                                   " lies outside the particles' "
-                                   "supports: " +
-                                   e.what());
-              }
+            // Inside a particle's cell, hence inside its support: the
+            // shape functions exist unless the dilation is too small.
+            const auto rows = particles->shape_values_at({points[p]});
+            for (unsigned int k = rows.start[0]; k < rows.start[1]; ++k)
+              probe.row.emplace_back(model.n_fe_nodes + rows.node[k],
+                                     rows.coefficient[k]);
           }
         else
-          throw InputError("Output/Probe points",
-                           "probe point " + point_string(points[p]) +
-                             " lies outside the FE mesh");
+          {
+            const auto &box = model.bounding_box().get_boundary_points();
+            throw InputError(
+              "Output/Probe points",
+              "probe " + std::to_string(p) + " at " + point_string(points[p]) +
+                " lies outside the body (in no " +
+                (fe && particles ? "FE or particle cell"
+                 : fe            ? "FE cell"
+                                 : "particle cell") +
+                "; the body's bounding box is " + point_string(box.first) +
+                " to " + point_string(box.second) +
+                ", and a hole in it is outside too); give probe points "
+                "inside the body or on its surface");
+          }
         probes.push_back(probe);
       }
   }

@@ -97,7 +97,9 @@ namespace Spall
         points.push_back(p);
       }
     probes = std::make_unique<Probes<dim>>(*model, points);
+    model->release_setup_data();
     out << "  " << model->description() << "\n";
+    warn(model->plausibility_warnings());
   }
 
 

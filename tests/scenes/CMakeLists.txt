@@ -153,6 +153,48 @@ spall_bad_scene(pressure_of_x 28
   [=[: Boundary conditions/Pressure/Function expression: ]=]
   [=[in the names t,P,e,pi \(a function of time only: x, y and z are not available]=])
 
+# Issue 14: a probe point outside the body is refused as such (the probe,
+# its coordinates, the body's bounding box), not as a dilation too small
+# for the MLS basis ...
+spall_bad_scene(probe_outside 34
+  [=[: Output/Probe points: ]=]
+  [=[probe 0 at \(0\.05, 0\.015, 0\.015\) lies outside the body \(in no particle cell. the body's bounding box is \(0, 0, 0\) to \(0\.03, 0\.03, 0\.03\), and a hole in it is outside too\). give probe points inside the body or on its surface$]=]
+  --validate)
+# ... and so is one in a hole, where the particles' supports around it
+# would have given it shape functions: the plate with a hole of the worked
+# example (user guide §11), at its coarse size, with the probe on the
+# hole's axis, for each discretisation (particle cells, FE cells, both).
+set(SPALL_PLATE ${CMAKE_SOURCE_DIR}/parameter_files/plate-with-hole-coupled.prm)
+set(SPALL_PLATE_COARSE --set "Geometry/Mesh/Mesh size=0.02")
+foreach(discretization coupled efg fe)
+  if(discretization STREQUAL "coupled")
+    set(cells "FE or particle cell")
+  elseif(discretization STREQUAL "efg")
+    set(cells "particle cell")
+  else()
+    set(cells "FE cell")
+  endif()
+  spall_cli_test(probe_in_hole_${discretization}
+    --exit 1
+    --stderr [=[^spall: error: --set: Output/Probe points: probe 1 at \(0\.15, 0\.15, 0\.025\) lies outside the body \(in no ]=]
+    --stderr "${cells}. the body's bounding box is \\(0, 0, 0\\) to \\(0\\.3, 0\\.3, 0\\.05\\), and a hole in it is outside too"
+    --no-output plate-with-hole-coupled
+    -- ${BIN} --validate ${SPALL_PLATE} ${SPALL_PLATE_COARSE}
+       --set Discretization=${discretization}
+       --set "Output/Probe points=0.15, 0.2005, 0.025$<SEMICOLON> 0.15, 0.15, 0.025")
+endforeach()
+# A mesh size far too coarse for the body (one layer of cells through the
+# 5 cm plate) is refused as such, for the particles and for the FE mesh,
+# with the size that would do.
+foreach(discretization efg fe)
+  spall_cli_test(mesh_size_too_coarse_${discretization}
+    --exit 1
+    --stderr [=[^spall: error: --set: Geometry/Mesh/Mesh size: the mesh of '.*plate-with-hole\.geo' \(Mesh size 0\.1 m\) has cells of about 0\.0599 m \(the median\), more than half of the body's smallest extent, 0\.05 m along z \(bounding box \(0, 0, 0\) to \(0\.3, 0\.3, 0\.05\)\): fewer than 2 cells across it, which no particle support or element resolves. use a mesh size of at most 0\.025 m]=]
+    --no-output plate-with-hole-coupled
+    -- ${BIN} --validate ${SPALL_PLATE} --set "Geometry/Mesh/Mesh size=0.1"
+       --set Discretization=${discretization})
+endforeach()
+
 # Issue 14: --validate states the P-wave speed (sqrt((lambda + 2 mu) / rho)
 # = 4031.98 m/s for E = 35.7 GPa, nu = 0.2, rho = 2440 kg/m^3), the stable
 # and the chosen step, the steps to the end time and the load's duration
@@ -305,6 +347,33 @@ if [p.get("Source") for p in record.findall("Piece")] != ["fe-00000.000.vtu"]:
     bad.append("pvtu pieces")
 sys.exit(", ".join(bad) if bad else 0)
 END]=] ${BIN})
+
+# The worked hexahedral example of the user guide (§11), at its coarse
+# size (2 cm cells, about 2 s): it runs, probe 0 at the hole reads the
+# particles and probe 1 in the far field the FE mesh, the band takes less
+# than half of the zone (no warning); a zone too small for its band warns
+# naming Coupling/Overlap width and the share, and with Strict is refused.
+spall_cli_test(plate_with_hole
+  --file-matches plate-with-hole-coupled/summary.json [=["status": "completed"]=]
+  --file-matches plate-with-hole-coupled/summary.json [=["probe_reads": \["particles", "FE"\]]=]
+  --file-matches plate-with-hole-coupled/summary.json [=["warnings": \[\]]=]
+  --file-matches plate-with-hole-coupled/summary.json [=["n_particles": 1020,]=]
+  --file plate-with-hole-coupled/probes.csv
+  -- ${BIN} ${SPALL_PLATE} ${SPALL_PLATE_COARSE} --set "Output/Test mode=true")
+set(SPALL_PLATE_SMALL_ZONE --set "Coupling/Zone lower corner=0.09, 0.09, -1"
+  --set "Coupling/Zone upper corner=0.21, 0.21, 1")
+set(SPALL_BAND_WARNING [=[Coupling/Overlap width: the overlap band, 0\.02 m wide \(324 of the zone's 324 cells\), takes 100 % of the EFG zone's volume, where at most 50 % is usual: most of the zone is then covered twice]=])
+spall_cli_test(plate_with_hole_small_zone
+  --stderr "^spall: warning: .*plate-with-hole-coupled\\.prm:[0-9]+: ${SPALL_BAND_WARNING}"
+  --stdout [=[plate-with-hole-coupled\.prm: valid$]=]
+  --no-output plate-with-hole-coupled
+  -- ${BIN} --validate ${SPALL_PLATE} ${SPALL_PLATE_COARSE} ${SPALL_PLATE_SMALL_ZONE})
+spall_cli_test(plate_with_hole_small_zone_strict
+  --exit 1
+  --stderr "^spall: error: .*plate-with-hole-coupled\\.prm:[0-9]+: ${SPALL_BAND_WARNING}.*\\(an error because Output/Strict = true\\)$"
+  --no-output plate-with-hole-coupled
+  -- ${BIN} ${SPALL_PLATE} ${SPALL_PLATE_COARSE} ${SPALL_PLATE_SMALL_ZONE}
+     --set "Output/Strict=true")
 
 # Geometry/Mesh (issue 14's silent traps, and Geometry/Mesh/Parameters): a
 # mesh file given with Region = box is refused, not ignored ...
@@ -744,10 +813,13 @@ spall_cli_test(compare_negative_density
   -- ${BIN} compare negative_density.prm)
 # ... and one that each discretisation's validation finds (a probe point
 # outside the body): the first error as usual, the others after it.
-spall_bad_scene(compare_probe_outside 54
-  [=[: Output/Probe points: probe point \(0\.5, 0\.015\) lies outside]=]
-  [=[spall: error: with Discretization = fe: compare_probe_outside\.prm:54: Output/Probe points: probe point \(0\.5, 0\.015\) lies outside the FE mesh]=]
-  compare)
+spall_cli_test(compare_probe_outside
+  --copy ${SPALL}/bad/compare_probe_outside.prm --exit 1
+  --stderr [=[^spall: error: compare_probe_outside\.prm:54: Output/Probe points: probe 1 at \(0\.5, 0\.015\) lies outside the body \(in no FE or particle cell. the body's bounding box is \(0, 0\) to \(0\.4, 0\.03\)]=]
+  --stderr [=[^spall: error: with Discretization = efg: compare_probe_outside\.prm:54: Output/Probe points: probe 1 at \(0\.5, 0\.015\) lies outside the body \(in no particle cell.]=]
+  --stderr [=[^spall: error: with Discretization = fe: compare_probe_outside\.prm:54: Output/Probe points: probe 1 at \(0\.5, 0\.015\) lies outside the body \(in no FE cell.]=]
+  --no-output compare_probe_outside-output
+  -- ${BIN} compare compare_probe_outside.prm)
 # The discretisation is compare's to set.
 spall_cli_test(compare_set_discretization
   --copy ${SPALL}/good/compare_bar.prm --exit 1

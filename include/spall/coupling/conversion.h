@@ -4,6 +4,7 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
 
+#include <spall/base/plausibility.h>
 #include <spall/efg/particle_cloud.h>
 
 #include <limits>
@@ -147,6 +148,22 @@ namespace Spall
 
       /** FE energy weight at a point (the centre of a cell). */
       double fe_weight(const dealii::Point<dim> &x) const;
+
+      /**
+       * Volume fraction of the zone that the overlap band takes: the cells
+       * with alpha > 0 (those covered twice) over all cells of the zone.
+       * Set by convert_zone() (the particles may be moved out later).
+       */
+      double band_fraction = 0;
+      /** Number of cells of the zone (particles made). */
+      unsigned int n_zone_cells = 0;
+
+      /**
+       * A warning naming Coupling/Overlap width when the band takes more
+       * than half of the zone's volume: then most of the zone is covered
+       * twice, and little of it is particles alone.
+       */
+      Warnings plausibility_warnings() const;
     };
 
     /**

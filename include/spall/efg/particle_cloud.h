@@ -155,6 +155,38 @@ namespace Spall
           }
       return faces;
     }
+
+    /**
+     * Whether the reference point @p x lies in one of the cells of
+     * @p cloud (on its boundary counts as in), by the planes through each
+     * cell's face points: x is in a cell if it lies behind all of them, to
+     * 1 % of the cell's spacing. Exact for the convex cells of lattices and
+     * linear meshes with planar faces; curved faces count by their
+     * quadrature points. Needs the face arrays (before
+     * Subdomain::release_cell_faces()). A linear scan over the cells: meant
+     * for a few points, such as the probes.
+     */
+    template <int dim>
+    bool
+    in_some_cell(const ParticleCloud<dim> &cloud, const dealii::Point<dim> &x)
+    {
+      for (unsigned int i = 0; i < cloud.n_particles(); ++i)
+        {
+          const double tolerance = 1e-2 * cloud.spacing[i];
+          bool         inside = cloud.face_start[i + 1] > cloud.face_start[i];
+          for (unsigned int q = cloud.face_start[i];
+               inside && q < cloud.face_start[i + 1];
+               ++q)
+            {
+              const auto  &n = cloud.face_weighted_normal[q];
+              const double w = n.norm();
+              inside = w == 0 || (x - cloud.face_point[q]) * n <= tolerance * w;
+            }
+          if (inside)
+            return true;
+        }
+      return false;
+    }
   } // namespace EFG
 } // namespace Spall
 

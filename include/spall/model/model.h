@@ -1,6 +1,7 @@
 #ifndef spall_model_model_h
 #define spall_model_model_h
 
+#include <deal.II/base/bounding_box.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
@@ -116,9 +117,40 @@ namespace Spall
 
     /**
      * Build meshes, particles, weights, constraints, initial velocity.
-     * Throws InputError.
+     * Throws InputError, also for a mesh with fewer than 2 cells across
+     * the smallest extent of the body (Region = mesh).
      */
     void setup();
+
+    /**
+     * Free what only the set-up needs: the particles' cell faces, by which
+     * in_body() tells inside from outside. Call after the probes are
+     * placed; the step loop never needs them.
+     */
+    void release_setup_data();
+
+    /**
+     * Whether the reference point @p x lies in the body: in an FE cell on
+     * this rank or in a particle's cell. Needs the set-up data (before
+     * release_setup_data()).
+     */
+    bool in_body(const dealii::Point<dim> &x) const;
+
+    /**
+     * Warnings about the discretisation the scene asked for: an overlap
+     * band that takes most of the EFG zone (Coupling::Conversion).
+     */
+    Warnings plausibility_warnings() const;
+
+    /**
+     * The body's bounding box in the reference configuration (FE vertices
+     * and the particles' cells, over all ranks), set by setup(). Units: m.
+     */
+    const dealii::BoundingBox<dim> &
+    bounding_box() const
+    {
+      return reference_box;
+    }
 
     /** Nodes on this rank: FE nodes, particles, the projectile. */
     unsigned int
@@ -333,6 +365,8 @@ namespace Spall
     std::vector<double>             lumped_mass;
     std::vector<dealii::Point<dim>> positions;
     std::vector<double>             spacing;
+    /** bounding_box(). */
+    dealii::BoundingBox<dim> reference_box;
   };
 } // namespace Spall
 
