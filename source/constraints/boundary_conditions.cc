@@ -460,7 +460,7 @@ namespace Spall
     {
       std::ostringstream text;
       text << std::setprecision(3);
-      if (entry.empty())
+      if (entry.empty() || !acts)
         text << "no prescribed load that varies in time";
       else if (duration == 0)
         text << load << " applied as a step";
@@ -478,7 +478,8 @@ namespace Spall
     {
       Warnings warnings;
       // A step has no time scale to resolve.
-      if (entry.empty() || duration == 0 || duration >= minimum_steps * dt)
+      if (entry.empty() || !acts || duration == 0 ||
+          duration >= minimum_steps * dt)
         return warnings;
       std::ostringstream message;
       message << std::setprecision(3) << "the " << description()
@@ -549,11 +550,10 @@ namespace Spall
           g[k]    = magnitude(end_time * k / n);
           largest = std::max(largest, g[k]);
         }
-      if (!(largest > 0))
-        {
-          result.entry.clear();
-          return result;
-        }
+      // Zero throughout (here: a rank may have none of the points).
+      result.acts = largest > 0;
+      if (!result.acts)
+        return result;
       // Where the magnitude crosses @p level between the sample times of
       // @p below and @p above (either order).
       const auto crossing = [&](const unsigned int below,

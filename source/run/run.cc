@@ -148,7 +148,10 @@ namespace Spall
         << time_parameters.end_time << " s\n";
     Constraints::LoadDuration load =
       model->boundary_conditions().load_duration(time_parameters.end_time, dt);
-    // A prescribed velocity is sampled at each rank's own boundary points.
+    // A prescribed velocity is sampled at each rank's own boundary points:
+    // every rank must see the same load, or a strict run would stop on
+    // some ranks only.
+    load.acts = dealii::Utilities::MPI::max(int(load.acts), communicator) != 0;
     load.duration = dealii::Utilities::MPI::max(load.duration, communicator);
     load.pulse =
       dealii::Utilities::MPI::max(int(load.pulse), communicator) != 0;

@@ -49,11 +49,16 @@ namespace Spall
       /** "pressure" or "prescribed velocity". */
       std::string load;
       /**
+       * Whether the load is ever non-zero (at the points sampled; under
+       * MPI, reduce it over the ranks with the duration).
+       */
+      bool acts = false;
+      /**
        * Whether the load ends before the end time (a pulse: duration is
        * its length) or not (duration is its rise time).
        */
       bool pulse = false;
-      /** Units: s; 0 without a load that varies in time. */
+      /** Units: s; 0 without a load that acts, or for a step. */
       double duration = 0;
 
       /** "pressure pulse of 5e-05 s" or "pressure rise of ...". */
