@@ -32,7 +32,14 @@ list(REMOVE_ITEM SPALL_SOURCES ${CMAKE_SOURCE_DIR}/source/main.cc)
 add_library(spall SHARED ${SPALL_SOURCES})
 target_include_directories(spall PUBLIC ${CMAKE_SOURCE_DIR}/include)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
-target_link_libraries(spall Eigen3::Eigen TBB::tbb ${GMSH_LIBRARY})
+# CHOLMOD (SuiteSparse, which deal.II's package depends on) factorises the
+# velocity constraints: supernodal, with METIS ordering.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+set_property(SOURCE ${CMAKE_SOURCE_DIR}/source/constraints/velocity_constraints.cc
+  APPEND PROPERTY INCLUDE_DIRECTORIES ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(spall Eigen3::Eigen TBB::tbb ${GMSH_LIBRARY}
+  ${CHOLMOD_LIBRARY})
 target_compile_definitions(spall PUBLIC
   SPALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(spall)

@@ -10,6 +10,7 @@ packages=(
   gmsh libgmsh-dev          # mesher and its C++ API
   openmpi-bin               # mpirun, for the FE runs on several ranks (and their test)
   libeigen3-dev
+  libsuitesparse-dev        # CHOLMOD, for the velocity constraints
   libtbb-dev
   numdiff
   python3-matplotlib python3-numpy

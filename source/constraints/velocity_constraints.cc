@@ -1,6 +1,6 @@
 #include <spall/constraints/velocity_constraints.h>
 
-#include <Eigen/SparseCholesky>
+#include <Eigen/CholmodSupport>
 #include <Eigen/SparseCore>
 
 #include <algorithm>
@@ -16,8 +16,135 @@ namespace Spall
     struct VelocityConstraints<dim>::Factorization
     {
       /** Rows of this component, in the order of the system. */
-      std::vector<unsigned int>                          rows;
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+      std::vector<unsigned int> rows;
+      /** C M^-1/2 of the current rows; A = C C^T + shift I. */
+      Eigen::SparseMatrix<double> C;
+      double                      shift = 0;
+      /**
+       * Factorisation of A as it was when last computed: CHOLMOD's
+       * supernodal Cholesky, 3 to 6 times faster than a simplicial one on
+       * the ties of a 3D band (10,914 rows: 1.4 s against 4.2-9.3 s).
+       */
+      Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> cholesky;
+      /** The rows changed since cholesky was computed. */
+      bool stale = false;
+      /**
+       * Work estimates in floating-point operations: a factorisation (sum
+       * of the squared column counts of L), one preconditioned iteration
+       * (two triangular solves, two products with C), and the iterations
+       * done since the last factorisation.
+       */
+      double factorization_work = 0, iteration_work = 0, spent_work = 0;
+      SolverStatistics statistics;
+
+      /** C and the shift from @p rows of @p all. */
+      void
+      assemble(const std::vector<Row>    &all,
+               const std::vector<double> &inverse_mass)
+      {
+        const unsigned int                  m = rows.size();
+        std::vector<Eigen::Triplet<double>> triplets;
+        for (unsigned int i = 0; i < m; ++i)
+          {
+            const Row &row = all[rows[i]];
+            for (std::size_t k = 0; k < row.node.size(); ++k)
+              triplets.emplace_back(i,
+                                    row.node[k],
+                                    row.coefficient[k] *
+                                      std::sqrt(inverse_mass[row.node[k]]));
+          }
+        C.resize(m, inverse_mass.size());
+        C.setFromTriplets(triplets.begin(), triplets.end());
+        // Constraints at the face centres of neighbouring boundary cells
+        // can be (nearly) dependent, e.g. along the edges of a box fixed
+        // on all faces. A tiny diagonal shift keeps the system positive
+        // definite; it changes the correction only in those dependent
+        // directions, where consistent targets are met anyway, and
+        // elsewhere by a relative 1e-10.
+        shift = 1e-10 * C.squaredNorm() / m;
+      }
+
+      /** Factorise A of the current C. */
+      void
+      factorize(const unsigned int component)
+      {
+        const unsigned int          m = rows.size();
+        Eigen::SparseMatrix<double> A = C * C.transpose();
+        for (unsigned int i = 0; i < m; ++i)
+          A.coeffRef(i, i) += shift;
+        cholesky.compute(A);
+        if (cholesky.info() != Eigen::Success)
+          {
+            std::ostringstream message;
+            message << "the " << m << " velocity constraints on component "
+                    << component
+                    << " could not be factorised (the system is not "
+                       "positive definite)";
+            throw std::runtime_error(message.str());
+          }
+        // CHOLMOD's own counts: the flops of the factorisation and the
+        // entries of L.
+        const cholmod_common &common = cholesky.cholmod();
+        factorization_work           = common.fl;
+        iteration_work = 4. * common.lnz + 4. * C.nonZeros() + 10. * m;
+        spent_work     = 0;
+        stale          = false;
+        ++statistics.n_factorizations;
+      }
+
+      /**
+       * Solve A lambda = b: directly while the factorisation is current,
+       * otherwise by conjugate gradients preconditioned with it, to a
+       * residual of relative_tolerance |b|; refactorise when the
+       * iterations have cost a factorisation or do not converge.
+       */
+      Eigen::VectorXd
+      solve(const Eigen::VectorXd &b, const unsigned int component)
+      {
+        if (stale && spent_work >= factorization_work)
+          factorize(component);
+        if (!stale)
+          return cholesky.solve(b);
+
+        constexpr double       relative_tolerance = 1e-12;
+        constexpr unsigned int max_iterations     = 200;
+        const auto             A_times = [&](const Eigen::VectorXd &x) {
+          Eigen::VectorXd y = C * (C.transpose() * x);
+          y += shift * x;
+          return y;
+        };
+        const double    tolerance = relative_tolerance * b.norm();
+        Eigen::VectorXd x         = cholesky.solve(b);
+        Eigen::VectorXd r         = b - A_times(x);
+        ++statistics.n_pcg_solves;
+        unsigned int iterations = 0;
+        if (r.norm() > tolerance)
+          {
+            Eigen::VectorXd z  = cholesky.solve(r);
+            Eigen::VectorXd p  = z;
+            double          rz = r.dot(z);
+            while (r.norm() > tolerance && iterations < max_iterations)
+              {
+                const Eigen::VectorXd Ap    = A_times(p);
+                const double          alpha = rz / p.dot(Ap);
+                x += alpha * p;
+                r -= alpha * Ap;
+                ++iterations;
+                z                   = cholesky.solve(r);
+                const double rz_new = r.dot(z);
+                p                   = z + (rz_new / rz) * p;
+                rz                  = rz_new;
+              }
+          }
+        statistics.n_pcg_iterations += iterations + 1;
+        spent_work += (iterations + 1) * iteration_work;
+        if (r.norm() > tolerance)
+          {
+            factorize(component);
+            return cholesky.solve(b);
+          }
+        return x;
+      }
     };
 
 
@@ -72,18 +199,55 @@ namespace Spall
       c.insert(c.end(), coefficients.begin(), coefficients.end());
       row.node        = std::move(n);
       row.coefficient = std::move(c);
+      if (row.component < factorization.size() &&
+          factorization[row.component] != nullptr)
+        factorization[row.component]->stale = true;
     }
 
 
 
     template <int dim>
     void
-    VelocityConstraints<dim>::refactorize()
+    VelocityConstraints<dim>::collect_constrained_nodes()
     {
-      std::vector<double> mass(inverse_mass.size());
-      for (std::size_t i = 0; i < mass.size(); ++i)
-        mass[i] = 1.0 / inverse_mass[i];
-      initialize(mass);
+      constrained_nodes.clear();
+      for (const Row &row : rows)
+        constrained_nodes.insert(constrained_nodes.end(),
+                                 row.node.begin(),
+                                 row.node.end());
+      std::sort(constrained_nodes.begin(), constrained_nodes.end());
+      constrained_nodes.erase(std::unique(constrained_nodes.begin(),
+                                          constrained_nodes.end()),
+                              constrained_nodes.end());
+    }
+
+
+
+    template <int dim>
+    void
+    VelocityConstraints<dim>::refresh()
+    {
+      collect_constrained_nodes();
+      for (const auto &f : factorization)
+        if (f != nullptr && f->stale)
+          f->assemble(rows, inverse_mass);
+    }
+
+
+
+    template <int dim>
+    typename VelocityConstraints<dim>::SolverStatistics
+    VelocityConstraints<dim>::solver_statistics() const
+    {
+      SolverStatistics sum;
+      for (const auto &f : factorization)
+        if (f != nullptr)
+          {
+            sum.n_factorizations += f->statistics.n_factorizations;
+            sum.n_pcg_solves += f->statistics.n_pcg_solves;
+            sum.n_pcg_iterations += f->statistics.n_pcg_iterations;
+          }
+      return sum;
     }
 
 
@@ -95,16 +259,7 @@ namespace Spall
       inverse_mass.resize(mass.size());
       for (std::size_t i = 0; i < mass.size(); ++i)
         inverse_mass[i] = 1.0 / mass[i];
-
-      constrained_nodes.clear();
-      for (const Row &row : rows)
-        constrained_nodes.insert(constrained_nodes.end(),
-                                 row.node.begin(),
-                                 row.node.end());
-      std::sort(constrained_nodes.begin(), constrained_nodes.end());
-      constrained_nodes.erase(std::unique(constrained_nodes.begin(),
-                                          constrained_nodes.end()),
-                              constrained_nodes.end());
+      collect_constrained_nodes();
 
       factorization.clear();
       for (unsigned int c = 0; c < dim; ++c)
@@ -113,48 +268,13 @@ namespace Spall
           for (unsigned int r = 0; r < rows.size(); ++r)
             if (rows[r].component == c)
               f->rows.push_back(r);
-          const unsigned int m = f->rows.size();
-          if (m == 0)
+          if (f->rows.empty())
             {
               factorization.push_back(nullptr);
               continue;
             }
-          // C M^-1/2 as a sparse matrix, then A = (C M^-1/2)(C M^-1/2)^T.
-          std::vector<Eigen::Triplet<double>> triplets;
-          for (unsigned int i = 0; i < m; ++i)
-            {
-              const Row &row = rows[f->rows[i]];
-              for (std::size_t k = 0; k < row.node.size(); ++k)
-                triplets.emplace_back(i,
-                                      row.node[k],
-                                      row.coefficient[k] *
-                                        std::sqrt(inverse_mass[row.node[k]]));
-            }
-          Eigen::SparseMatrix<double> C(m, mass.size());
-          C.setFromTriplets(triplets.begin(), triplets.end());
-          // Constraints at the face centres of neighbouring boundary cells
-          // can be (nearly) dependent, e.g. along the edges of a box fixed
-          // on all faces. A tiny diagonal shift keeps the system positive
-          // definite; it changes the correction only in those dependent
-          // directions, where consistent targets are met anyway, and
-          // elsewhere by a relative 1e-10.
-          Eigen::SparseMatrix<double> A             = C * C.transpose();
-          double                      mean_diagonal = 0;
-          for (unsigned int i = 0; i < m; ++i)
-            mean_diagonal += A.coeff(i, i) / m;
-          for (unsigned int i = 0; i < m; ++i)
-            A.coeffRef(i, i) += 1e-10 * mean_diagonal;
-          f->ldlt.compute(A);
-          if (f->ldlt.info() != Eigen::Success ||
-              f->ldlt.vectorD().minCoeff() <= 0)
-            {
-              std::ostringstream message;
-              message << "the " << m << " velocity constraints on component "
-                      << c
-                      << " could not be factorised (the system is not "
-                         "positive definite)";
-              throw std::runtime_error(message.str());
-            }
+          f->assemble(rows, inverse_mass);
+          f->factorize(c);
           factorization.push_back(std::move(f));
         }
     }
@@ -172,7 +292,9 @@ namespace Spall
       touched = constrained_nodes;
       for (unsigned int c = 0; c < dim; ++c)
         {
-          const Factorization *f = factorization[c].get();
+          // The solver refreshes its factorisation when rows changed: a
+          // cache, not an observable state, hence apply() is const.
+          Factorization *f = factorization[c].get();
           if (f == nullptr)
             continue;
           const unsigned int m = f->rows.size();
@@ -190,7 +312,7 @@ namespace Spall
                 s -= row.target->value(row.location, c);
               residual[i] = s;
             }
-          const Eigen::VectorXd lambda = f->ldlt.solve(residual);
+          const Eigen::VectorXd lambda = f->solve(residual, c);
           // v -= M^-1 C^T lambda; the impulse on node J is -C^T lambda.
           for (unsigned int i = 0; i < m; ++i)
             {

@@ -115,6 +115,16 @@ namespace Spall
           "force never pulls. The damping's work is part of the contact "
           "energy. Dimensionless, in [0, 1].");
         prm.declare_entry(
+          "End at exit",
+          "false",
+          dealii::Patterns::Bool(),
+          "End the run (status 'completed') at the first step at which the "
+          "projectile has perforated the target: its base has passed the "
+          "back face and no target point touches it. The residual velocity "
+          "is then final (a rigid body in free flight), and the time to End "
+          "time is not spent on the debris. The summary says when the run "
+          "ended.");
+        prm.declare_entry(
           "Friction coefficient",
           "0",
           dealii::Patterns::Double(0),
@@ -166,6 +176,7 @@ namespace Spall
       prescribed_path            = prm.get_bool("Prescribed path");
       penalty_factor             = prm.get_double("Penalty factor");
       contact_damping            = prm.get_double("Contact damping");
+      end_at_exit                = prm.get_bool("End at exit");
       friction = friction_on ? prm.get_double("Friction coefficient") : 0.0;
       prm.leave_subsection();
       this->axisymmetric = axisymmetric;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace Spall
 {
@@ -100,34 +101,50 @@ namespace Spall
       for (const double h : spacing)
         largest_spacing = std::max(largest_spacing, h);
       largest_radius = parameters.crack_radius * largest_spacing;
-      // A crack can hide a node from a point only if it crosses their
-      // segment, which is shorter than a support radius.
-      bin_edge = particles.max_support_radius() + largest_radius;
+      // Bins about a crack's size: a query scans the cracks near its
+      // segment, not those of a whole support (doc/theory.md §16).
+      bin_edge             = std::max(largest_radius, 0.5 * largest_spacing);
+      const auto        &X = particles.particles().position;
+      dealii::Point<dim> upper;
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          grid_origin[d] = std::numeric_limits<double>::max();
+          upper[d]       = -std::numeric_limits<double>::max();
+        }
+      for (const auto &x : X)
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            grid_origin[d] = std::min(grid_origin[d], x[d]);
+            upper[d]       = std::max(upper[d], x[d]);
+          }
+      std::size_t n_bins = 1;
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          grid_size[d] =
+            X.empty() ? 1
+                      : static_cast<unsigned int>(
+                          std::floor((upper[d] - grid_origin[d]) / bin_edge)) +
+                          1;
+          n_bins *= grid_size[d];
+        }
+      bins.resize(n_bins);
     }
 
 
 
     template <int dim>
-    std::uint64_t
-    CrackingParticles<dim>::key(const std::array<long, dim> &cell) const
+    std::array<unsigned int, dim>
+    CrackingParticles<dim>::bin_of(const dealii::Point<dim> &x) const
     {
-      std::uint64_t k = 0;
+      std::array<unsigned int, dim> b;
       for (unsigned int d = 0; d < dim; ++d)
-        k = k * 0x9E3779B97F4A7C15ull +
-            static_cast<std::uint64_t>(cell[d] + (1l << 30));
-      return k;
-    }
-
-
-
-    template <int dim>
-    std::uint64_t
-    CrackingParticles<dim>::key(const dealii::Point<dim> &x) const
-    {
-      std::array<long, dim> cell;
-      for (unsigned int d = 0; d < dim; ++d)
-        cell[d] = static_cast<long>(std::floor(x[d] / bin_edge));
-      return key(cell);
+        {
+          const double t = std::floor((x[d] - grid_origin[d]) / bin_edge);
+          b[d]           = t <= 0                  ? 0u
+                           : t >= grid_size[d] - 1 ? grid_size[d] - 1
+                                                   : static_cast<unsigned int>(t);
+        }
+      return b;
     }
 
 
@@ -140,41 +157,47 @@ namespace Spall
       if (crack_list.empty())
         return true;
       const dealii::Point<dim> &XJ = particles.particles().position[J];
-      std::array<long, dim>     base;
+      dealii::Point<dim>        lo, hi;
       for (unsigned int d = 0; d < dim; ++d)
-        base[d] = static_cast<long>(std::floor(x[d] / bin_edge));
-      const unsigned int n_cells = (dim == 2 ? 9 : 27);
-      for (unsigned int c = 0; c < n_cells; ++c)
         {
-          std::array<long, dim> cell;
-          unsigned int          code = c;
-          for (unsigned int d = 0; d < dim; ++d)
-            {
-              cell[d] = base[d] + long(code % 3) - 1;
-              code /= 3;
-            }
-          const auto it = bins.find(key(cell));
-          if (it == bins.end())
-            continue;
-          for (const unsigned int k : it->second)
-            {
-              const Crack<dim> &crack = crack_list[k];
-              // Signed distances to the crack's plane; the cracked
-              // particle and the plane itself count as the positive side.
-              const double d_J = (crack.particle == J)
-                                   ? 0.0
-                                   : (XJ - crack.centre) * crack.normal;
-              const double d_x = (x - crack.centre) * crack.normal;
-              if ((d_J >= 0) == (d_x >= 0))
-                continue;
-              const double             t = d_J / (d_J - d_x);
-              const dealii::Point<dim> p = XJ + t * (x - XJ);
-              if ((p - crack.centre).norm_square() <=
-                  crack.radius * crack.radius)
-                return false;
-            }
+          lo[d] = std::min(XJ[d], x[d]) - largest_radius;
+          hi[d] = std::max(XJ[d], x[d]) + largest_radius;
         }
-      return true;
+      const auto first = bin_of(lo), last = bin_of(hi);
+      const auto hides = [&](const Crack<dim> &crack) {
+        // Signed distances to the crack's plane; the cracked particle and
+        // the plane itself count as the positive side.
+        const double d_J =
+          (crack.particle == J) ? 0.0 : (XJ - crack.centre) * crack.normal;
+        const double d_x = (x - crack.centre) * crack.normal;
+        if ((d_J >= 0) == (d_x >= 0))
+          return false;
+        const double             t = d_J / (d_J - d_x);
+        const dealii::Point<dim> p = XJ + t * (x - XJ);
+        return (p - crack.centre).norm_square() <= crack.radius * crack.radius;
+      };
+      std::array<unsigned int, dim> b = first;
+      while (true)
+        {
+          std::size_t index = 0;
+          for (int d = dim - 1; d >= 0; --d)
+            index = index * grid_size[d] + b[d];
+          for (const unsigned int k : bins[index])
+            if (hides(crack_list[k]))
+              return false;
+          // Next bin of the box, the first axis fastest.
+          unsigned int d = 0;
+          for (; d < dim; ++d)
+            if (b[d] < last[d])
+              {
+                ++b[d];
+                break;
+              }
+            else
+              b[d] = first[d];
+          if (d == dim)
+            return true;
+        }
     }
 
 
@@ -228,7 +251,11 @@ namespace Spall
       crack.particle = i;
       crack.time     = t;
       crack_list.push_back(crack);
-      bins[key(crack.centre)].push_back(crack_list.size() - 1);
+      const auto  b     = bin_of(crack.centre);
+      std::size_t index = 0;
+      for (int d = dim - 1; d >= 0; --d)
+        index = index * grid_size[d] + b[d];
+      bins[index].push_back(crack_list.size() - 1);
     }
 
 
@@ -237,8 +264,11 @@ namespace Spall
     std::vector<unsigned int>
     CrackingParticles<dim>::update(const double t)
     {
-      std::vector<unsigned int> rows =
-        particles.release(particles.over_limit());
+      newly_released.clear();
+      for (const unsigned int i : particles.over_limit())
+        if (!particles.is_released(i))
+          newly_released.push_back(i);
+      std::vector<unsigned int> rows = particles.release(newly_released);
 
       const unsigned int n_state = particles.material_state().size() /
                                    std::max(1u, particles.n_particles());

@@ -569,8 +569,10 @@ namespace Spall
         owner.push_back(own);
         sign.push_back(sum < 0 ? -1.0 : 1.0);
       }
-    const EFG::CSRRows<double> values =
-      particle_domain->shape_values_at(y, owner, fracture->visibility());
+    const EFG::CSRRows<double> values = particle_domain->shape_values_at(
+      y, owner, [](const index_type, const dealii::Point<dim> &) {
+        return true;
+      });
     for (unsigned int k = 0; k < rows.size(); ++k)
       {
         std::vector<index_type> nodes;
@@ -583,7 +585,7 @@ namespace Spall
         velocity_constraints.replace_entries(
           rows[k], first, end, nodes, coefficients);
       }
-    velocity_constraints.refactorize();
+    velocity_constraints.refresh();
     // The rows may now hold other particles: index them too.
     std::vector<std::vector<unsigned int>> of(n_particles());
     for (unsigned int i = 0; i < n_particles(); ++i)
@@ -672,7 +674,11 @@ namespace Spall
     const std::vector<unsigned int> changed = fracture->update(time);
     if (changed.empty())
       return;
-    update_constraint_rows(changed);
+    // Boundary conditions and ties see releases, not cracks: the FE part of
+    // the band never cracks and carries the load across a crack there
+    // anyway, and a system whose rows stay fixed between releases keeps its
+    // factorisation (doc/theory.md §16).
+    update_constraint_rows(fracture->released_by_last_update());
     if (!contact)
       return;
     // The contact points of the changed particles, with the shape

@@ -301,6 +301,12 @@ namespace Spall
         cracks.set("n_cracks", fracture->cracks().size());
         cracks.set("n_released", fracture->n_released());
         cracks.set("released_kinetic_energy", model->released_kinetic_energy());
+        // Rows that fracture changed are solved by conjugate gradients
+        // until a refactorisation pays (VelocityConstraints::refresh()).
+        const auto solver = model->constraints().solver_statistics();
+        cracks.set("constraint_factorizations", solver.n_factorizations);
+        cracks.set("constraint_pcg_solves", solver.n_pcg_solves);
+        cracks.set("constraint_pcg_iterations", solver.n_pcg_iterations);
         summary.set("fracture", cracks);
       }
     if (contact)

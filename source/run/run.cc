@@ -168,7 +168,21 @@ namespace Spall
             message = "stopped after Time/Maximum number of steps = " +
                       std::to_string(clock.max_steps) + " steps";
           }
-        const bool stop = loop.at_end() || status == "failed";
+        bool exited = false;
+        if (model_parameters.contact &&
+            model_parameters.projectile.end_at_exit && status != "failed")
+          {
+            record_impact();
+            exited = impact.perforated;
+            if (exited)
+              {
+                std::ostringstream t;
+                t << std::setprecision(4) << clock.t;
+                message = "the projectile left the target at t = " + t.str() +
+                          " s (Projectile/End at exit)";
+              }
+          }
+        const bool stop = loop.at_end() || status == "failed" || exited;
         postprocess(stop);
         if (stop)
           break;

@@ -19,7 +19,11 @@ namespace Spall
      * enforced after each velocity update by Lagrange multipliers with the
      * lumped mass M: v <- v - M^-1 C^T lambda with (C M^-1 C^T) lambda =
      * C v - g. The matrix is factorised once (the Lagrangian kernel keeps C
-     * fixed). This imposes essential boundary conditions on the physical
+     * fixed); when fracture changes rows (replace_entries(), refresh()), the
+     * old factorisation preconditions conjugate gradients on the new matrix
+     * until their accumulated work reaches that of a new factorisation,
+     * which is then computed (doc/theory.md §16). This imposes essential
+     * boundary conditions on the physical
      * (MLS-interpolated) velocity consistently, and is the mechanism the
      * bridging-domain coupling reuses.
      *
@@ -52,7 +56,7 @@ namespace Spall
        * Replace in constraint @p r the entries of the nodes in [@p first,
        * @p end) by @p nodes with @p coefficients (all in that range): the
        * particle part of a row whose shape functions fracture has changed.
-       * Call refactorize() after the last replacement.
+       * Call refresh() after the last replacement.
        */
       void replace_entries(const unsigned int             r,
                            const index_type               first,
@@ -60,8 +64,28 @@ namespace Spall
                            const std::vector<index_type> &nodes,
                            const std::vector<double>     &coefficients);
 
-      /** initialize() again with the masses it was given. */
-      void refactorize();
+      /**
+       * Rebuild the constraint matrices after replace_entries(). The
+       * factorisation of a changed component is not recomputed here:
+       * apply() solves with preconditioned conjugate gradients, the last
+       * factorisation being the preconditioner, and refactorises once the
+       * work of those iterations since the last factorisation exceeds the
+       * work of a factorisation (estimated from the factor's column counts,
+       * so the choice is deterministic), or when an iteration does not
+       * converge in max_iterations.
+       */
+      void refresh();
+
+      /** Work counters of the solver, for the run's summary. */
+      struct SolverStatistics
+      {
+        unsigned int       n_factorizations = 0;
+        unsigned long long n_pcg_solves     = 0;
+        unsigned long long n_pcg_iterations = 0;
+      };
+
+      /** The counters, summed over the components. */
+      SolverStatistics solver_statistics() const;
 
       /** Number of constraints. */
       unsigned int
@@ -117,6 +141,9 @@ namespace Spall
       std::vector<index_type> constrained_nodes;
 
       /** Factorisations per component (pimpl keeps Eigen out of here). */
+      /** The union of the rows' nodes, in constrained_nodes. */
+      void collect_constrained_nodes();
+
       struct Factorization;
       std::vector<std::unique_ptr<Factorization>> factorization;
     };

@@ -36,6 +36,8 @@ namespace Spall
       double              friction        = 0;
       /** Normal damping, a fraction of critical (Contact damping). */
       double contact_damping = 0;
+      /** End the run once the projectile has left the target (End at exit). */
+      bool end_at_exit = false;
       /** Whether the model is axisymmetric (the projectile's mass is then
        * its whole volume's; in plane strain, per metre of thickness). */
       bool axisymmetric = false;

@@ -10,8 +10,6 @@
 #include <spall/efg/subdomain.h>
 
 #include <array>
-#include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 namespace Spall
@@ -127,6 +125,13 @@ namespace Spall
       }
 
       /** Number of released particles. */
+      /** The particles the last update() released (ascending). */
+      const std::vector<unsigned int> &
+      released_by_last_update() const
+      {
+        return newly_released;
+      }
+
       unsigned int
       n_released() const
       {
@@ -143,8 +148,8 @@ namespace Spall
       largest_stretch_direction(const unsigned int i) const;
 
       /** Bin key of the point @p x. */
-      std::uint64_t key(const dealii::Point<dim> &x) const;
-      std::uint64_t key(const std::array<long, dim> &cell) const;
+      /** Bin index of @p x along each axis, clamped to the grid. */
+      std::array<unsigned int, dim> bin_of(const dealii::Point<dim> &x) const;
 
       const Parameters     parameters;
       EFG::Subdomain<dim> &particles;
@@ -154,10 +159,18 @@ namespace Spall
       /** Cracks whose rows update() has rebuilt. */
       unsigned int               n_rebuilt = 0;
       std::vector<unsigned char> cracked;
-      /** Cracks by bin: bins of edge bin_edge, cracks listed in the bin of
-       * their centre. */
-      std::unordered_map<std::uint64_t, std::vector<unsigned int>> bins;
-      double                                                       bin_edge;
+      std::vector<unsigned int>  newly_released;
+      /**
+       * Cracks by bin: a uniform grid of edge bin_edge over the particles'
+       * reference bounding box, each crack listed in the bin of its centre.
+       * A crack can hide node J from point x only if its centre lies within
+       * its radius of the segment from X_J to x, so visible() scans the bins
+       * of the segment's bounding box grown by the largest crack radius.
+       */
+      std::vector<std::vector<unsigned int>> bins;
+      dealii::Point<dim>                     grid_origin;
+      std::array<unsigned int, dim>          grid_size;
+      double                                 bin_edge;
       /** Largest crack radius and particle spacing. Units: m. */
       double largest_radius = 0, largest_spacing = 0;
     };

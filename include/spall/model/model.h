@@ -293,7 +293,8 @@ namespace Spall
                              const unsigned int number) const;
     /** constraint_row(_start) from the constraint rows of each particle. */
     void index_constraint_rows(std::vector<std::vector<unsigned int>> &of);
-    /** The particle parts of the constraints of the changed particles. */
+    /** The particle parts of the constraints that hold the @p changed
+     *  particles, rebuilt without them if released (cracks not seen). */
     void update_constraint_rows(const std::vector<unsigned int> &changed);
     /**
      * After a force call: fracture's releases and cracks, and the contact
