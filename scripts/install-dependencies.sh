@@ -11,6 +11,8 @@ packages=(
   openmpi-bin               # mpirun, for the FE runs on several ranks (and their test)
   libeigen3-dev
   libsuitesparse-dev        # CHOLMOD, for the velocity constraints
+  libopenblas0-serial       # an optimised BLAS for CHOLMOD (5x the reference one);
+                            # serial: the threads are TBB's
   libtbb-dev
   numdiff
   python3-matplotlib python3-numpy
