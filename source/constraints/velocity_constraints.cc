@@ -3,6 +3,8 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCore>
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -106,7 +108,7 @@ namespace Spall
         if (!stale)
           return cholesky.solve(b);
 
-        constexpr double       relative_tolerance = 1e-12;
+        constexpr double       relative_tolerance = 1e-10;
         constexpr unsigned int max_iterations     = 200;
         const auto             A_times = [&](const Eigen::VectorXd &x) {
           Eigen::VectorXd y = C * (C.transpose() * x);
@@ -290,30 +292,33 @@ namespace Spall
       std::vector<index_type>             &touched) const
     {
       touched = constrained_nodes;
-      for (unsigned int c = 0; c < dim; ++c)
-        {
+      // The targets first, on this thread (a Function need not be thread
+      // safe), then the components, which are independent systems, on as
+      // many threads: their solves are serial.
+      std::vector<double> target(rows.size(), 0.0);
+      for (unsigned int r = 0; r < rows.size(); ++r)
+        if (rows[r].target != nullptr)
+          target[r] = target_value(r, t);
+      tbb::parallel_for(
+        0u, static_cast<unsigned int>(dim), [&](const unsigned int c) {
           // The solver refreshes its factorisation when rows changed: a
           // cache, not an observable state, hence apply() is const.
           Factorization *f = factorization[c].get();
           if (f == nullptr)
-            continue;
+            return;
           const unsigned int m = f->rows.size();
-          for (const unsigned int r : f->rows)
-            if (rows[r].target != nullptr)
-              rows[r].target->set_time(t);
-          Eigen::VectorXd residual(m);
+          Eigen::VectorXd    residual(m);
           for (unsigned int i = 0; i < m; ++i)
             {
               const Row &row = rows[f->rows[i]];
-              double     s   = 0;
+              double     s   = -target[f->rows[i]];
               for (std::size_t k = 0; k < row.node.size(); ++k)
                 s += row.coefficient[k] * velocity[row.node[k]][c];
-              if (row.target != nullptr)
-                s -= row.target->value(row.location, c);
               residual[i] = s;
             }
           const Eigen::VectorXd lambda = f->solve(residual, c);
-          // v -= M^-1 C^T lambda; the impulse on node J is -C^T lambda.
+          // v -= M^-1 C^T lambda; the impulse on node J is -C^T lambda. Each
+          // task writes its own component only.
           for (unsigned int i = 0; i < m; ++i)
             {
               const Row &row = rows[f->rows[i]];
@@ -326,7 +331,7 @@ namespace Spall
                   correction[J][c] += dv;
                 }
             }
-        }
+        });
     }
 
 

@@ -22,6 +22,7 @@
 
 #include <cmath>
 #include <memory>
+#include <random>
 
 namespace
 {
@@ -235,4 +236,86 @@ TEST(CrackingParticles, ReleasedParticleLeavesEveryRow)
   const auto [value_error, gradient_error] = partition_of_unity(p);
   EXPECT_LT(value_error, 1e-12);
   EXPECT_LT(gradient_error, 1e-12);
+}
+
+
+
+namespace
+{
+  /**
+   * The binned visibility query against a scan of every crack: random
+   * cracks through a third of a lattice of n^dim particles, random nodes
+   * and points near them.
+   */
+  template <int dim>
+  void
+  check_visibility_against_every_crack(const unsigned int n)
+  {
+    auto                      material = elastic();
+    std::array<unsigned, dim> cells;
+    cells.fill(n);
+    dealii::Point<dim> upper;
+    for (unsigned int d = 0; d < dim; ++d)
+      upper[d] = n * h;
+    EFG::Subdomain<dim> particles(
+      EFG::Parameters(),
+      dim == 3 ? Idealization::three_dimensional : Idealization::plane_strain,
+      *material,
+      EFG::particles_in_box<dim>(dealii::Point<dim>(), upper, cells, 1));
+    particles.enable_fracture();
+    particles.setup();
+    Fracture::CrackingParticles<dim>       fracture(Fracture::Parameters(),
+                                              particles,
+                                              0);
+    std::mt19937                           random(11);
+    std::uniform_real_distribution<double> unit(-1, 1);
+    const unsigned int                     N = particles.n_particles();
+    for (unsigned int i = 0; i < N; i += 3)
+      {
+        dealii::Tensor<1, dim> normal;
+        for (unsigned int d = 0; d < dim; ++d)
+          normal[d] = unit(random);
+        if (normal.norm() > 0.1)
+          fracture.add_crack(i, normal, 0.);
+      }
+    const auto  &X        = particles.particles().position;
+    const auto  &cracks   = fracture.cracks();
+    unsigned int n_hidden = 0, n_pairs = 0;
+    for (unsigned int trial = 0; trial < 20000; ++trial)
+      {
+        const unsigned int J =
+          std::uniform_int_distribution<unsigned>(0, N - 1)(random);
+        dealii::Point<dim> x = X[J];
+        for (unsigned int d = 0; d < dim; ++d)
+          x[d] += 2.5 * h * unit(random);
+        bool hidden = false;
+        for (const auto &crack : cracks)
+          {
+            const double d_J = (crack.particle == J)
+                                 ? 0.0
+                                 : (X[J] - crack.centre) * crack.normal;
+            const double d_x = (x - crack.centre) * crack.normal;
+            if ((d_J >= 0) == (d_x >= 0))
+              continue;
+            const dealii::Point<dim> p = X[J] + d_J / (d_J - d_x) * (x - X[J]);
+            if ((p - crack.centre).norm() <= crack.radius)
+              hidden = true;
+          }
+        ASSERT_EQ(fracture.visible(J, x), !hidden)
+          << "node " << J << " at " << X[J] << ", point " << x;
+        n_hidden += hidden;
+        ++n_pairs;
+      }
+    // The cases were not all of one kind.
+    EXPECT_GT(n_hidden, n_pairs / 10);
+    EXPECT_LT(n_hidden, n_pairs - n_pairs / 10);
+  }
+} // namespace
+
+
+
+TEST(CrackingParticles, BinnedVisibilityEqualsAScanOfEveryCrack)
+{
+  check_visibility_against_every_crack<2>(12);
+  check_visibility_against_every_crack<3>(8);
 }
