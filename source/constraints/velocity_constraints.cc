@@ -3,8 +3,6 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCore>
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -70,19 +68,34 @@ namespace Spall
       void
       factorize(const unsigned int component)
       {
-        const unsigned int          m = rows.size();
-        Eigen::SparseMatrix<double> A = C * C.transpose();
-        for (unsigned int i = 0; i < m; ++i)
-          A.coeffRef(i, i) += shift;
-        cholesky.compute(A);
-        if (cholesky.info() != Eigen::Success)
+        const unsigned int                m   = rows.size();
+        const Eigen::SparseMatrix<double> CCt = C * C.transpose();
+        // Fracture can make rows (nearly) equal: two conditions whose nodes
+        // were all released but the same fallback owner. The shift then is
+        // all that holds the Cholesky factorisation positive, and round-off
+        // can beat it; a larger shift changes the correction only in those
+        // dependent directions, so it is raised a thousandfold up to three
+        // times before giving up.
+        cholesky.cholmod().print = 0; // the failure is reported below
+        for (unsigned int attempt = 0;; ++attempt)
           {
-            std::ostringstream message;
-            message << "the " << m << " velocity constraints on component "
-                    << component
-                    << " could not be factorised (the system is not "
-                       "positive definite)";
-            throw std::runtime_error(message.str());
+            Eigen::SparseMatrix<double> A = CCt;
+            for (unsigned int i = 0; i < m; ++i)
+              A.coeffRef(i, i) += shift;
+            cholesky.compute(A);
+            if (cholesky.info() == Eigen::Success)
+              break;
+            if (attempt == 3)
+              {
+                std::ostringstream message;
+                message << "the " << m << " velocity constraints on component "
+                        << component
+                        << " could not be factorised (the system is not "
+                           "positive definite, even with a diagonal shift of "
+                        << shift << ")";
+                throw std::runtime_error(message.str());
+              }
+            shift *= 1e3;
           }
         // CHOLMOD's own counts: the flops of the factorisation and the
         // entries of L.
@@ -292,20 +305,21 @@ namespace Spall
       std::vector<index_type>             &touched) const
     {
       touched = constrained_nodes;
-      // The targets first, on this thread (a Function need not be thread
-      // safe), then the components, which are independent systems, on as
-      // many threads: their solves are serial.
+      // The targets first, then the components, which are independent
+      // systems. Not on threads of their own: the BLAS under CHOLMOD (the
+      // serial OpenBLAS) is not safe to call from two threads at once, and
+      // gave wrong corrections when it was.
       std::vector<double> target(rows.size(), 0.0);
       for (unsigned int r = 0; r < rows.size(); ++r)
         if (rows[r].target != nullptr)
           target[r] = target_value(r, t);
-      tbb::parallel_for(
-        0u, static_cast<unsigned int>(dim), [&](const unsigned int c) {
+      for (unsigned int c = 0; c < dim; ++c)
+        {
           // The solver refreshes its factorisation when rows changed: a
           // cache, not an observable state, hence apply() is const.
           Factorization *f = factorization[c].get();
           if (f == nullptr)
-            return;
+            continue;
           const unsigned int m = f->rows.size();
           Eigen::VectorXd    residual(m);
           for (unsigned int i = 0; i < m; ++i)
@@ -317,8 +331,7 @@ namespace Spall
               residual[i] = s;
             }
           const Eigen::VectorXd lambda = f->solve(residual, c);
-          // v -= M^-1 C^T lambda; the impulse on node J is -C^T lambda. Each
-          // task writes its own component only.
+          // v -= M^-1 C^T lambda; the impulse on node J is -C^T lambda.
           for (unsigned int i = 0; i < m; ++i)
             {
               const Row &row = rows[f->rows[i]];
@@ -331,7 +344,7 @@ namespace Spall
                   correction[J][c] += dv;
                 }
             }
-        });
+        }
     }
 
 
