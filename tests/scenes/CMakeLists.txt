@@ -922,3 +922,16 @@ spall_cli_test(sweep_missing_scene --exit 1
   --stderr [=[^spall: error: sweep needs a scene file: spall sweep SCENE\.prm$]=]
   --no-output spall-output
   -- ${BIN} sweep)
+
+# Projectile/End at exit: the 48 MPa axisymmetric scene at 5 mm and 1058 m/s
+# ends when the projectile has left the slab (about 0.33 ms), long before its
+# End time of 1 ms, and says so.
+spall_cli_test(hanchak_end_at_exit
+  --file-matches hanchak-48MPa-axisymmetric-coupled/summary.json [=["status": "completed"]=]
+  --file-matches hanchak-48MPa-axisymmetric-coupled/summary.json [=["message": "the projectile left the target at t = 0\.000[0-9]+ s \(Projectile/End at exit\)"]=]
+  --file-matches hanchak-48MPa-axisymmetric-coupled/summary.json [=["perforated": true]=]
+  --file-matches hanchak-48MPa-axisymmetric-coupled/summary.json [=["simulated_time": 0\.000[2-5][0-9]*]=]
+  -- ${BIN} ${CMAKE_SOURCE_DIR}/parameter_files/hanchak-48MPa-axisymmetric-coupled.prm
+     --set "Geometry/Mesh/Mesh size=0.005" --set "Projectile/Striking velocity=1058"
+     --set "Output/Test mode=true" --set "Output/Write particles=false"
+     --set "Output/Write FE mesh=false")
