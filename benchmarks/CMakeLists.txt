@@ -75,3 +75,5 @@ set_tests_properties(benchmarks/coupled_cost_agreement PROPERTIES
 # script alive.
 spall_benchmark(hanchak_perforation hanchak_perforation ${Python3_EXECUTABLE}
   --smoke --markdown hanchak_perforation.md)
+spall_benchmark(large_deformation large_deformation ${Python3_EXECUTABLE}
+  --smoke --markdown large_deformation.md)

@@ -170,18 +170,60 @@ namespace Spall
     template <int dim>
     double
     MLSShapeFunctions<dim>::compute(
-      const dealii::Point<dim>              &x,
-      const std::vector<index_type>         &neighbors,
-      const std::vector<dealii::Point<dim>> &positions,
-      const std::vector<double>             &radii,
-      std::vector<double>                   &values,
-      std::vector<dealii::Tensor<1, dim>>   *gradients) const
+      const dealii::Point<dim>                  &x,
+      const std::vector<index_type>             &neighbors,
+      const std::vector<dealii::Point<dim>>     &positions,
+      const std::vector<double>                 &radii,
+      std::vector<double>                       &values,
+      std::vector<dealii::Tensor<1, dim>>       *gradients,
+      const std::vector<dealii::Tensor<2, dim>> *metric) const
     {
       constexpr unsigned int m = dim + 1;
       const std::size_t      n = neighbors.size();
       values.resize(n);
       if (gradients != nullptr)
         gradients->resize(n);
+      AssertThrow(gradients == nullptr || metric == nullptr,
+                  dealii::ExcNotImplemented(
+                    "MLS gradients with an ellipsoidal support"));
+
+      // The basis is [1, T (X_J - x)]: T = I, or with a metric T = L^T for
+      // L L^T the mean metric of the candidates, so that the moment matrix
+      // of a deformed neighbourhood is as well conditioned as that of the
+      // undeformed one (the shape functions do not depend on T, the
+      // condition number does).
+      dealii::Tensor<2, dim> T;
+      for (unsigned int i = 0; i < dim; ++i)
+        T[i][i] = 1;
+      if (metric != nullptr && n > 0)
+        {
+          dealii::Tensor<2, dim> mean;
+          for (std::size_t k = 0; k < n; ++k)
+            mean += (*metric)[neighbors[k]];
+          mean /= double(n);
+          // Cholesky: mean = L L^T, T = L^T.
+          dealii::Tensor<2, dim> L;
+          bool                   positive = true;
+          for (unsigned int j = 0; j < dim && positive; ++j)
+            {
+              double diagonal = mean[j][j];
+              for (unsigned int k = 0; k < j; ++k)
+                diagonal -= L[j][k] * L[j][k];
+              positive = diagonal > 0;
+              if (!positive)
+                break;
+              L[j][j] = std::sqrt(diagonal);
+              for (unsigned int i = j + 1; i < dim; ++i)
+                {
+                  double v = mean[i][j];
+                  for (unsigned int k = 0; k < j; ++k)
+                    v -= L[i][k] * L[j][k];
+                  L[i][j] = v / L[j][j];
+                }
+            }
+          if (positive)
+            T = dealii::transpose(L);
+        }
 
       // Pass 1: weights w_J and their gradients (kept in the output arrays
       // until pass 2), the moment matrix A and its derivatives dA/dx_c in
@@ -193,10 +235,13 @@ namespace Spall
       double       scale         = 0;
       for (std::size_t k = 0; k < n; ++k)
         {
-          const index_type             J        = neighbors[k];
-          const dealii::Tensor<1, dim> d        = positions[J] - x;
-          const double                 r        = radii[J];
-          const double                 distance = d.norm();
+          const index_type             J = neighbors[k];
+          const dealii::Tensor<1, dim> d = positions[J] - x;
+          const double                 r = radii[J];
+          // The kernel's distance, and A d (its gradient times it).
+          const dealii::Tensor<1, dim> Ad = metric ? (*metric)[J] * d : d;
+          const double                 distance =
+            metric ? std::sqrt(std::max(d * Ad, 0.0)) : d.norm();
           if (!(distance < r))
             {
               values[k] = 0;
@@ -214,10 +259,11 @@ namespace Spall
               scale = std::max(scale, r);
             }
 
-          double p[m];
+          const dealii::Tensor<1, dim> Td = metric ? T * d : d;
+          double                       p[m];
           p[0] = 1;
           for (unsigned int i = 0; i < dim; ++i)
-            p[i + 1] = d[i];
+            p[i + 1] = Td[i];
           for (unsigned int i = 0; i < m; ++i)
             for (unsigned int j = i; j < m; ++j)
               a[i][j] += w * p[i] * p[j];
@@ -228,7 +274,7 @@ namespace Spall
               // q = 0, where the direction is undefined.
               dealii::Tensor<1, dim> grad_w;
               if (distance > 0)
-                grad_w = (-dw_dq / (r * distance)) * d;
+                grad_w = (-dw_dq / (r * distance)) * Ad;
               (*gradients)[k] = grad_w;
               for (unsigned int c = 0; c < dim; ++c)
                 for (unsigned int i = 0; i < m; ++i)
@@ -311,10 +357,11 @@ namespace Spall
       for (std::size_t k = 0; k < n; ++k)
         {
           const dealii::Tensor<1, dim> d   = positions[neighbors[k]] - x;
+          const dealii::Tensor<1, dim> Td  = metric ? T * d : d;
           const double                 w   = values[k];
           double                       g_p = g[0];
           for (unsigned int i = 0; i < dim; ++i)
-            g_p += g[i + 1] * d[i];
+            g_p += g[i + 1] * Td[i];
           values[k] = w * g_p;
           if (gradients != nullptr)
             {

@@ -76,6 +76,26 @@ namespace Spall
                           "face for the SCNI boundary integrals. 1 passes "
                           "the patch test on planar faces; 2 is needed for "
                           "curved (bilinear) faces.");
+        prm.declare_entry(
+          "Re-basing",
+          "false",
+          dealii::Patterns::Bool(),
+          "Large deformation (doc/theory.md §17): re-base a particle's "
+          "shape functions on the current configuration when the "
+          "deformation since its last re-basing exceeds the Re-basing "
+          "strain (the updated Lagrangian kernel of the seed), carrying "
+          "its stress, damage and crack state over. Off, the kernel stays "
+          "Lagrangian (shape functions of the reference configuration for "
+          "the whole run) and nothing of this costs anything.");
+        prm.declare_entry(
+          "Re-basing strain",
+          "0.2",
+          dealii::Patterns::Double(0.01, 1.0),
+          "Largest principal Green-Lagrange strain (absolute value) of the "
+          "deformation since a particle's last re-basing at which its "
+          "shape functions are re-based. The deformation limits of "
+          "Fracture (volume ratio, principal strain) stay on the total "
+          "deformation, which the material sees. Dimensionless.");
       }
       prm.leave_subsection();
     }
@@ -97,6 +117,13 @@ namespace Spall
                                               : Stabilization::pair_penalty);
         stabilization_coefficient = prm.get_double("Stabilization coefficient");
         face_quadrature_points    = prm.get_integer("Face quadrature points");
+        rebasing                  = prm.get_bool("Re-basing");
+        rebasing_strain           = prm.get_double("Re-basing strain");
+        if (rebasing && stabilization == Stabilization::pair_penalty)
+          throw InputError("EFG/Re-basing",
+                           "re-basing works with Stabilization = none only: "
+                           "the pair penalty measures pairs in the "
+                           "reference configuration");
       }
       prm.leave_subsection();
     }
@@ -556,7 +583,15 @@ namespace Spall
       F.assign(n, identity());
       P.assign(n, Material::Tensor2());
       if (fracture_enabled)
-        previous_displacement.assign(n, dealii::Tensor<1, dim>());
+        {
+          previous_displacement.assign(n, dealii::Tensor<1, dim>());
+          displacement_offset.assign(n, dealii::Tensor<1, dim>());
+        }
+      if (parameters.rebasing)
+        {
+          base_inverse.assign(n, identity());
+          rebased.assign(n, 0);
+        }
       state.assign(std::size_t(n) * n_state, 0.0);
       for (unsigned int i = 0; i < n; ++i)
         material.initialize_state(state.data() + std::size_t(i) * n_state);
@@ -666,7 +701,8 @@ namespace Spall
                                   const dealii::Tensor<1, dim> *u,
                                   dealii::Tensor<1, dim>       *f,
                                   double &stabilization_energy,
-                                  std::vector<unsigned int> *flags)
+                                  std::vector<unsigned int> *flags,
+                                  std::vector<unsigned int> *due)
     {
       constexpr unsigned int chunk = 64;
       Material::Tensor2      Fc[chunk], Pc[chunk];
@@ -733,19 +769,29 @@ namespace Spall
           // Fracture: released particles and deformations beyond the
           // limits never reach the material: the point keeps its last
           // accepted state (F_old, no change over the step) and carries no
-          // stress.
+          // stress. With re-basing, a particle whose deformation since its
+          // last re-basing is past the Re-basing strain is due for it (the
+          // limits stay on the total deformation, which the material sees).
           unsigned int n_frozen = 0;
           if (fracture_enabled)
             for (unsigned int i = 0; i < nc; ++i)
               {
                 const unsigned int I = c0 + i;
                 frozen[i]            = is_released(I);
-                if (!frozen[i] && !within_limits(Fc[i]))
+                if (frozen[i])
+                  {
+                    Fc[i] = F[I];
+                    ++n_frozen;
+                    continue;
+                  }
+                if (!within_limits(Fc[i]))
                   {
                     frozen[i] = true;
                     if (flags)
                       flags->push_back(I);
                   }
+                else if (due && due_for_rebasing(Fc[i] * base_inverse[I]))
+                  due->push_back(I);
                 if (frozen[i])
                   {
                     Fc[i] = F[I];
@@ -904,10 +950,17 @@ namespace Spall
       const unsigned int  n_blocks = block_start.size() - 1;
       std::vector<double> energy(n_blocks, 0.0);
       const bool          flagging = fracture_enabled && !probe;
+      const bool          rebasing = flagging && parameters.rebasing;
       if (flagging)
         {
           block_flagged.resize(n_blocks);
           for (auto &b : block_flagged)
+            b.clear();
+        }
+      if (rebasing)
+        {
+          block_rebasing_due.resize(n_blocks);
+          for (auto &b : block_rebasing_due)
             b.clear();
         }
       auto collect_flagged = [&]() {
@@ -916,6 +969,11 @@ namespace Spall
         flagged.clear();
         for (const auto &b : block_flagged)
           flagged.insert(flagged.end(), b.begin(), b.end());
+        if (!rebasing)
+          return;
+        rebasing_due.clear();
+        for (const auto &b : block_rebasing_due)
+          rebasing_due.insert(rebasing_due.end(), b.begin(), b.end());
       };
       if (n_blocks == 1)
         {
@@ -927,7 +985,8 @@ namespace Spall
                         u,
                         force,
                         energy[0],
-                        flagging ? &block_flagged[0] : nullptr);
+                        flagging ? &block_flagged[0] : nullptr,
+                        rebasing ? &block_rebasing_due[0] : nullptr);
           collect_flagged();
           if (flagging)
             std::copy(u, u + n, previous_displacement.begin());
@@ -950,7 +1009,8 @@ namespace Spall
                             u,
                             buffer.data(),
                             energy[b],
-                            flagging ? &block_flagged[b] : nullptr);
+                            flagging ? &block_flagged[b] : nullptr,
+                            rebasing ? &block_rebasing_due[b] : nullptr);
             }
         },
         tbb::static_partitioner());
@@ -1068,7 +1128,11 @@ namespace Spall
     typename Subdomain<dim>::Vector
     Subdomain<dim>::physical_displacement() const
     {
-      return values_at_particles(displacement);
+      Vector u = values_at_particles(displacement);
+      if (!displacement_offset.empty())
+        for (unsigned int i = 0; i < n_particles(); ++i)
+          u[i] += displacement_offset[i];
+      return u;
     }
 
 

@@ -70,7 +70,8 @@ namespace Spall
       for (unsigned int i = 0; i < n; ++i)
         largest_spacing = std::max(largest_spacing, cloud.spacing[i]);
 
-      std::vector<unsigned int> rows;
+      std::vector<unsigned int>  rows;
+      std::vector<unsigned char> now_released(parameters.rebasing ? n : 0, 0);
       for (const unsigned int J : particles)
         {
           if (released[J])
@@ -80,6 +81,13 @@ namespace Spall
           for (unsigned int d = 0; d < 3; ++d)
             F[J][d][d] = 1;
           P[J] = Material::Tensor2();
+          if (parameters.rebasing)
+            {
+              // Re-based rows hold the nodes near them now, which need not
+              // be near them in the reference configuration: scan below.
+              now_released[J] = 1;
+              continue;
+            }
           // Every row that holds J: the rows of the particles whose cell
           // points J's support covers.
           for (const unsigned int i :
@@ -92,6 +100,8 @@ namespace Spall
                 rows.push_back(i);
             }
         }
+      if (parameters.rebasing && !particles.empty())
+        rows = rows_holding(now_released);
       std::sort(rows.begin(), rows.end());
       rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
       return rows;
@@ -133,19 +143,33 @@ namespace Spall
 
 
     template <int dim>
+    typename Subdomain<dim>::Configuration
+    Subdomain<dim>::reference_configuration() const
+    {
+      Assert(search, dealii::ExcMessage("enable_fracture() before setup()"));
+      return {&cloud.position, &support_radius, search.get()};
+    }
+
+
+
+    template <int dim>
     void
     Subdomain<dim>::visible_shape_values(const dealii::Point<dim>     &x,
+                                         const dealii::Point<dim>     &X,
+                                         const Configuration          &config,
                                          const unsigned int            own,
                                          const Visibility             &visible,
                                          const MLSShapeFunctions<dim> &mls,
                                          std::vector<index_type>      &nodes,
                                          std::vector<double> &values) const
     {
-      search->find_covering_nodes(x, nodes);
+      const auto &position = *config.position;
+      const auto &radius   = *config.radius;
+      config.search->find_covering_nodes(x, nodes);
       nodes.erase(std::remove_if(nodes.begin(),
                                  nodes.end(),
                                  [&](const index_type J) {
-                                   return is_released(J) || !visible(J, x);
+                                   return is_released(J) || !visible(J, X);
                                  }),
                   nodes.end());
       if (!nodes.empty())
@@ -154,10 +178,11 @@ namespace Spall
             {
               if (mls.compute(x,
                               nodes,
-                              cloud.position,
-                              support_radius,
+                              position,
+                              radius,
                               values,
-                              nullptr) >=
+                              nullptr,
+                              config.metric) >=
                   min_rebuilt_reciprocal_condition_number)
                 return;
             }
@@ -169,9 +194,12 @@ namespace Spall
           double sum = 0;
           for (unsigned int k = 0; k < nodes.size(); ++k)
             {
+              const dealii::Tensor<1, dim> d = x - position[nodes[k]];
+              const double                 distance =
+                config.metric ? std::sqrt(d * ((*config.metric)[nodes[k]] * d))
+                                              : d.norm();
               double dw;
-              mls.get_kernel().evaluate(x.distance(cloud.position[nodes[k]]) /
-                                          support_radius[nodes[k]],
+              mls.get_kernel().evaluate(distance / radius[nodes[k]],
                                         values[k],
                                         dw);
               sum += values[k];
@@ -198,6 +226,11 @@ namespace Spall
                                 RowScratch                   &scratch)
     {
       const unsigned int s = gradient.start[i], e = gradient.start[i + 1];
+      // The physical displacement of the particle must not jump: the
+      // offset takes the difference of the old and new rows.
+      for (unsigned int k = s; k < e; ++k)
+        displacement_offset[i] +=
+          value[k] * previous_displacement[gradient.node[k]];
       std::fill(gradient.coefficient.begin() + s,
                 gradient.coefficient.begin() + e,
                 dealii::Tensor<1, dim>());
@@ -209,27 +242,36 @@ namespace Spall
                dealii::ExcInternalError());
         return s + (it - first);
       };
+      auto subtract_new_value = [&]() {
+        for (unsigned int k = s; k < e; ++k)
+          displacement_offset[i] -=
+            value[k] * previous_displacement[gradient.node[k]];
+      };
       if (is_released(i))
         {
           value[slot(i)] = 1;
+          subtract_new_value();
           return;
         }
+      const Configuration      reference   = reference_configuration();
       std::vector<index_type> &nodes       = scratch.neighbors;
       std::vector<double>     &values      = scratch.values;
       const double             inv_measure = 1.0 / cloud.cell_measure[i];
       for (unsigned int q = cloud.face_start[i]; q < cloud.face_start[i + 1];
            ++q)
         {
-          visible_shape_values(
-            cloud.face_point[q], i, visible, mls, nodes, values);
+          const auto &X = cloud.face_point[q];
+          visible_shape_values(X, X, reference, i, visible, mls, nodes, values);
           const dealii::Tensor<1, dim> nw =
             cloud.face_weighted_normal[q] * inv_measure;
           for (unsigned int k = 0; k < nodes.size(); ++k)
             gradient.coefficient[slot(nodes[k])] += values[k] * nw;
         }
-      visible_shape_values(cloud.position[i], i, visible, mls, nodes, values);
+      const auto &X = cloud.position[i];
+      visible_shape_values(X, X, reference, i, visible, mls, nodes, values);
       for (unsigned int k = 0; k < nodes.size(); ++k)
         value[slot(nodes[k])] += values[k];
+      subtract_new_value();
     }
 
 
@@ -240,6 +282,11 @@ namespace Spall
                                  const Visibility                &visible)
     {
       Assert(search, dealii::ExcMessage("enable_fracture() before setup()"));
+      if (parameters.rebasing)
+        {
+          rebase_rows(particles, visible);
+          return;
+        }
       const MLSShapeFunctions<dim> mls(
         Kernel{parameters.kernel, parameters.exponential_shape});
       tbb::parallel_for(
@@ -263,6 +310,15 @@ namespace Spall
       AssertDimension(x.size(), owner.size());
       const MLSShapeFunctions<dim> mls(
         Kernel{parameters.kernel, parameters.exponential_shape});
+      // A point of a re-based particle is evaluated where it is now, the
+      // image of its reference point under the particle's deformation.
+      CurrentConfiguration now;
+      if (parameters.rebasing &&
+          std::any_of(owner.begin(), owner.end(), [&](const unsigned int i) {
+            return rebased[i] != 0;
+          }))
+        now = current_configuration();
+      const Configuration     reference = reference_configuration();
       CSRRows<double>         rows;
       std::vector<index_type> nodes;
       std::vector<double>     values;
@@ -273,8 +329,18 @@ namespace Spall
               nodes.assign(1, owner[r]);
               values.assign(1, 1.0);
             }
+          else if (parameters.rebasing && rebased[owner[r]])
+            visible_shape_values(current_image(owner[r], x[r], now),
+                                 x[r],
+                                 now.view(),
+                                 owner[r],
+                                 visible,
+                                 mls,
+                                 nodes,
+                                 values);
           else
-            visible_shape_values(x[r], owner[r], visible, mls, nodes, values);
+            visible_shape_values(
+              x[r], x[r], reference, owner[r], visible, mls, nodes, values);
           rows.node.insert(rows.node.end(), nodes.begin(), nodes.end());
           rows.coefficient.insert(rows.coefficient.end(),
                                   values.begin(),
@@ -297,13 +363,17 @@ namespace Spall
   template std::vector<unsigned int> Subdomain<dim>::particles_within(      \
     const dealii::Point<dim> &, const double) const;                        \
   template double Subdomain<dim>::max_support_radius() const;               \
-  template void   Subdomain<dim>::visible_shape_values(                     \
-    const dealii::Point<dim> &,                                           \
-    const unsigned int,                                                   \
-    const Visibility &,                                                   \
-    const MLSShapeFunctions<dim> &,                                       \
-    std::vector<index_type> &,                                            \
-    std::vector<double> &) const;                                         \
+  template typename Subdomain<dim>::Configuration                           \
+                Subdomain<dim>::reference_configuration() const;            \
+  template void Subdomain<dim>::visible_shape_values(                       \
+    const dealii::Point<dim> &,                                             \
+    const dealii::Point<dim> &,                                             \
+    const Configuration &,                                                  \
+    const unsigned int,                                                     \
+    const Visibility &,                                                     \
+    const MLSShapeFunctions<dim> &,                                         \
+    std::vector<index_type> &,                                              \
+    std::vector<double> &) const;                                           \
   template void Subdomain<dim>::rebuild_row(const unsigned int,             \
                                             const Visibility &,             \
                                             const MLSShapeFunctions<dim> &, \

@@ -283,11 +283,26 @@ namespace Spall
       // points lie within a support radius of it.
       const double reach =
         particles.max_support_radius() + largest_radius + largest_spacing;
+      std::vector<unsigned char> near_new_crack;
       for (unsigned int k = n_rebuilt; k < crack_list.size(); ++k)
         {
           const auto near =
             particles.particles_within(crack_list[k].centre, reach);
           rows.insert(rows.end(), near.begin(), near.end());
+          if (particles.rebasing())
+            {
+              near_new_crack.resize(particles.n_particles(), 0);
+              for (const unsigned int J : near)
+                near_new_crack[J] = 1;
+            }
+        }
+      // A re-based row holds the nodes near its particle now, which may
+      // have come from far away in the reference configuration, where the
+      // cracks are: also the rows that hold a node near a new crack.
+      if (!near_new_crack.empty())
+        {
+          const auto holding = particles.rows_holding(near_new_crack);
+          rows.insert(rows.end(), holding.begin(), holding.end());
         }
       n_rebuilt = crack_list.size();
       std::sort(rows.begin(), rows.end());

@@ -242,7 +242,17 @@ namespace Spall
   Warnings
   Model<dim>::plausibility_warnings() const
   {
-    return conversion ? conversion->plausibility_warnings() : Warnings();
+    Warnings warnings =
+      conversion ? conversion->plausibility_warnings() : Warnings();
+    if (particle_domain && particle_domain->rebasing())
+      warnings.emplace_back(
+        "EFG/Re-basing",
+        "re-basing is experimental: it is exact for homogeneous "
+        "deformation, but under strongly inhomogeneous deformation (a "
+        "sheared block at gamma = 0.45, a block compressed beyond 45 %) "
+        "the re-based rows break the integration constraint of nodal "
+        "integration and the run goes unstable (doc/theory.md §17)");
+    return warnings;
   }
 
 
@@ -382,7 +392,8 @@ namespace Spall
       }
     if (particle_domain)
       {
-        if (parameters.cracking)
+        // Re-basing rebuilds rows during the run as fracture does.
+        if (parameters.cracking || parameters.efg.rebasing)
           particle_domain->enable_fracture();
         particle_domain->setup();
       }
@@ -626,8 +637,8 @@ namespace Spall
         throw InputError("Boundary conditions", e.what());
       }
 
-    // Which constraints hold which particle, for fracture.
-    if (fracture)
+    // Which constraints hold which particle, for fracture and re-basing.
+    if (rebuilds_rows())
       {
         const unsigned int                     n = n_particles();
         std::vector<std::vector<unsigned int>> of(n);
@@ -771,7 +782,7 @@ namespace Spall
     if (particle_domain)
       stabilization = particle_domain->compute_forces(
         displacement.data() + n_fe_nodes, dt, force.data() + n_fe_nodes, probe);
-    if (fracture && !probe)
+    if (rebuilds_rows() && !probe)
       {
         time += dt;
         update_fracture();
@@ -802,17 +813,60 @@ namespace Spall
 
 
   template <int dim>
+  bool
+  Model<dim>::rebuilds_rows() const
+  {
+    return fracture || (particle_domain && particle_domain->rebasing());
+  }
+
+
+
+  template <int dim>
   void
   Model<dim>::update_fracture()
   {
-    const std::vector<unsigned int> changed = fracture->update(time);
+    std::vector<unsigned int> changed, constraints_changed;
+    if (fracture)
+      {
+        changed = fracture->update(time);
+        // Boundary conditions and ties see releases, not cracks: the FE
+        // part of the band never cracks and carries the load across a
+        // crack there anyway, and a system whose rows stay fixed between
+        // releases keeps its factorisation (doc/theory.md §16).
+        constraints_changed = fracture->released_by_last_update();
+      }
+    if (particle_domain->rebasing())
+      {
+        // The rows past the Re-basing strain that fracture has not just
+        // rebuilt (and so re-based) already. The constraint rows keep their
+        // shape functions, as they do across cracks: they change with
+        // releases only (doc/theory.md §17).
+        std::vector<unsigned int> due;
+        std::set_difference(particle_domain->due_for_rebasing().begin(),
+                            particle_domain->due_for_rebasing().end(),
+                            changed.begin(),
+                            changed.end(),
+                            std::back_inserter(due));
+        if (!due.empty())
+          {
+            particle_domain->rebuild_rows(
+              due,
+              fracture ? fracture->visibility()
+                       : [](const index_type, const dealii::Point<dim> &) {
+                           return true;
+                         });
+            std::vector<unsigned int> merged;
+            std::merge(changed.begin(),
+                       changed.end(),
+                       due.begin(),
+                       due.end(),
+                       std::back_inserter(merged));
+            changed.swap(merged);
+          }
+      }
     if (changed.empty())
       return;
-    // Boundary conditions and ties see releases, not cracks: the FE part of
-    // the band never cracks and carries the load across a crack there
-    // anyway, and a system whose rows stay fixed between releases keeps its
-    // factorisation (doc/theory.md §16).
-    update_constraint_rows(fracture->released_by_last_update());
+    update_constraint_rows(constraints_changed);
     if (!contact)
       return;
     // The contact points of the changed particles, with the shape
@@ -841,8 +895,12 @@ namespace Spall
         sorted_owner.push_back(owner[k]);
         x.push_back(target.position[which[k]]);
       }
-    EFG::CSRRows<double> rows =
-      particle_domain->shape_values_at(x, sorted_owner, fracture->visibility());
+    EFG::CSRRows<double> rows = particle_domain->shape_values_at(
+      x,
+      sorted_owner,
+      fracture
+        ? fracture->visibility()
+        : [](const index_type, const dealii::Point<dim> &) { return true; });
     for (auto &J : rows.node)
       J += n_fe_nodes;
     std::vector<double> masses(sorted_which.size());

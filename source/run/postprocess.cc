@@ -332,6 +332,14 @@ namespace Spall
         cracks.set("constraint_pcg_iterations", solver.n_pcg_iterations);
         summary.set("fracture", cracks);
       }
+    if (model->efg() && model->efg()->rebasing())
+      {
+        // Large deformation: how often the shape functions were re-based.
+        Output::JsonObject rebasing;
+        rebasing.set("n_rebasings", model->efg()->n_rebasings());
+        rebasing.set("n_rebased_rows", model->efg()->n_rebased_rows());
+        summary.set("rebasing", rebasing);
+      }
     if (contact)
       {
         const auto        &p = contact->projectile();

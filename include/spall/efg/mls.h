@@ -99,7 +99,13 @@ namespace Spall
        * nodes J = neighbors[k], which are indices into @p positions (units:
        * m) and @p radii (support radius r_J > 0 of node J, units: m). Node J
        * has the weight w(|x - X_J| / r_J). Entry k of @p values and
-       * @p gradients belongs to neighbors[k]; nodes that do not cover x may
+       * @p gradients belongs to neighbors[k]; with @p metric (one symmetric
+       * positive definite tensor A_J per node), the weight is
+       * w(sqrt(d^T A_J d) / r_J), d = x - X_J: the support is the
+       * ellipsoid d^T A_J d < r_J^2 (the image of a sphere of radius rho
+       * under a deformation F_J for A_J = (r_J / rho)^2 (F_J F_J^T)^{-1}),
+       * inside the sphere of radius r_J when A_J >= I, as a neighbour
+       * search by r_J then needs. Nodes that do not cover x may
        * be listed and get N_J = 0, grad N_J = 0. @p values and @p gradients
        * are resized to neighbors.size(); nothing is allocated when their
        * capacity suffices, as this is called millions of times at set-up.
@@ -114,12 +120,14 @@ namespace Spall
        * neighbours had a non-zero weight. The contents of @p values and
        * @p gradients are then unspecified.
        */
-      double compute(const dealii::Point<dim>              &x,
-                     const std::vector<index_type>         &neighbors,
-                     const std::vector<dealii::Point<dim>> &positions,
-                     const std::vector<double>             &radii,
-                     std::vector<double>                   &values,
-                     std::vector<dealii::Tensor<1, dim>>   *gradients) const;
+      double compute(
+        const dealii::Point<dim>                  &x,
+        const std::vector<index_type>             &neighbors,
+        const std::vector<dealii::Point<dim>>     &positions,
+        const std::vector<double>                 &radii,
+        std::vector<double>                       &values,
+        std::vector<dealii::Tensor<1, dim>>       *gradients,
+        const std::vector<dealii::Tensor<2, dim>> *metric = nullptr) const;
 
     private:
       /** The weight function. */

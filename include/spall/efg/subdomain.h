@@ -12,6 +12,7 @@
 #include <spall/material/interface.h>
 
 #include <array>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -54,6 +55,10 @@ namespace Spall
       Stabilization stabilization             = Stabilization::none;
       double        stabilization_coefficient = 0.002;
       unsigned int  face_quadrature_points    = 1;
+      /** Re-base the shape functions on large deformation. */
+      bool rebasing = false;
+      /** Relative principal Green strain that triggers a re-basing. */
+      double rebasing_strain = 0.2;
 
       static void declare_parameters(dealii::ParameterHandler &prm);
       void        parse_parameters(dealii::ParameterHandler &prm);
@@ -181,15 +186,65 @@ namespace Spall
       /**
        * Recompute the shape functions of the rows of @p particles (their
        * SCNI gradients and values) with the nodes that are neither released
-       * nor hidden by @p visible, in place and on all threads: the rows'
-       * patterns do not change, lost nodes get zero coefficients. Where the
-       * visible nodes are too few for the linear basis, Shepard functions of
-       * the visible nodes are used, and where none is left the particle's
-       * own node, so that the partition of unity (and hence the gradient of
-       * a rigid motion, zero) holds at every point.
+       * nor hidden by @p visible, on all threads. Where the visible nodes
+       * are too few for the linear basis, Shepard functions of the visible
+       * nodes are used, and where none is left the particle's own node, so
+       * that the partition of unity (and hence the gradient of a rigid
+       * motion, zero) holds at every point.
+       *
+       * Without re-basing the rows stay on the reference configuration and
+       * are rebuilt in place (their patterns do not change, lost nodes get
+       * zero coefficients). With re-basing (Parameters::rebasing) every
+       * rebuilt row is re-based: its shape functions are built on the
+       * current positions of the nodes, at the images of its cell points
+       * under the particle's deformation, and the row's pattern is the
+       * nodes that cover them now (doc/theory.md §17).
+       *
+       * The particles' physical displacement stays continuous across a
+       * rebuild (an offset absorbs the difference), and F, P and the state
+       * are carried over unchanged.
        */
       void rebuild_rows(const std::vector<unsigned int> &particles,
                         const Visibility                &visible);
+
+      /** Whether the rows are re-based on large deformation. */
+      bool
+      rebasing() const
+      {
+        return parameters.rebasing;
+      }
+
+      /**
+       * With re-basing: the particles whose deformation since their last
+       * re-basing reached the Re-basing strain in the last compute_forces()
+       * (not probing), ascending; their rows are due for rebuild_rows().
+       */
+      const std::vector<unsigned int> &
+      due_for_rebasing() const
+      {
+        return rebasing_due;
+      }
+
+      /**
+       * The particles whose rows hold one of the nodes J with
+       * @p marked[J] != 0, ascending (a scan of every row).
+       */
+      std::vector<unsigned int>
+      rows_holding(const std::vector<unsigned char> &marked) const;
+
+      /** Rows re-based so far (a row counts each time). */
+      std::uint64_t
+      n_rebased_rows() const
+      {
+        return rebased_row_count;
+      }
+
+      /** Calls of rebuild_rows() that re-based rows so far. */
+      unsigned int
+      n_rebasings() const
+      {
+        return rebasing_count;
+      }
 
       /**
        * The particles within @p radius (units: m) of @p x in the reference
@@ -435,22 +490,97 @@ namespace Spall
       /** @} */
 
       /**
-       * Shape functions at @p x of the covering nodes that are visible and
-       * not released, into @p nodes and @p values, with the fallbacks of
-       * rebuild_rows() (@p own: the particle whose point x is).
+       * Node positions, support radii and their neighbour search: the
+       * reference configuration (setup()), or the current one of a
+       * re-basing (current_configuration()).
+       */
+      struct Configuration
+      {
+        const std::vector<dealii::Point<dim>> *position;
+        const std::vector<double>             *radius;
+        const NeighborSearch<dim>             *search;
+        /** Kernel metric per node (MLSShapeFunctions::compute()), or null. */
+        const std::vector<dealii::Tensor<2, dim>> *metric = nullptr;
+      };
+
+      /** The reference configuration (needs enable_fracture()). */
+      Configuration reference_configuration() const;
+
+      /** The nodes where the last force call left them, and their search. */
+      struct CurrentConfiguration
+      {
+        std::vector<dealii::Point<dim>>      position;
+        std::vector<double>                  radius;
+        std::vector<dealii::Tensor<2, dim>>  metric;
+        std::unique_ptr<NeighborSearch<dim>> search;
+
+        Configuration
+        view() const
+        {
+          return {&position, &radius, search.get(), &metric};
+        }
+      };
+
+      /**
+       * Current positions X + offset + sum_J N_J u_J of the nodes for the
+       * last force call's displacements, and their supports: the image of
+       * the reference support under the node's deformation, the ellipsoid
+       * (x - x_J)^T (F_J F_J^T)^{-1} (x - x_J) < r_J^2, with the principal
+       * stretches of F_J limited to [1/max_support_stretch,
+       * max_support_stretch]. Under a homogeneous deformation the MLS
+       * shape functions on it are those of the reference configuration
+       * (the linear basis is affine invariant), so a re-basing changes
+       * nothing where nothing needs to change; the radius of the neighbour
+       * search is the largest semi-axis.
+       */
+      CurrentConfiguration current_configuration() const;
+
+      /**
+       * Limit of the principal stretches of a node's support in a
+       * re-basing: beyond it the support stops following the deformation,
+       * rather than the neighbour counts exploding (stretch) or the
+       * support covering too few nodes (compression).
+       */
+      static constexpr double max_support_stretch = 3.0;
+
+      /**
+       * The image of the reference point @p X of particle @p i's cell in
+       * the current configuration @p now, by the particle's deformation:
+       * x_i + F_i (X - X_i).
+       */
+      dealii::Point<dim> current_image(const unsigned int          i,
+                                       const dealii::Point<dim>   &X,
+                                       const CurrentConfiguration &now) const;
+
+      /**
+       * Shape functions at @p x, in the configuration @p config, of the
+       * covering nodes that are visible from the reference point @p X (the
+       * point x is the image of; visibility is always decided in the
+       * reference configuration, where the cracks are) and not released,
+       * into @p nodes and @p values, with the fallbacks of rebuild_rows()
+       * (@p own: the particle whose point x is).
        */
       void visible_shape_values(const dealii::Point<dim>     &x,
+                                const dealii::Point<dim>     &X,
+                                const Configuration          &config,
                                 const unsigned int            own,
                                 const Visibility             &visible,
                                 const MLSShapeFunctions<dim> &mls,
                                 std::vector<index_type>      &nodes,
                                 std::vector<double>          &values) const;
 
-      /** Recompute row @p i (rebuild_rows()). */
+      /** Recompute row @p i in place (rebuild_rows() without re-basing). */
       void rebuild_row(const unsigned int            i,
                        const Visibility             &visible,
                        const MLSShapeFunctions<dim> &mls,
                        RowScratch                   &scratch);
+
+      /** Re-base the rows of @p particles (rebuild_rows() with re-basing). */
+      void rebase_rows(const std::vector<unsigned int> &particles,
+                       const Visibility                &visible);
+
+      /** Whether @p F_rel is past the Re-basing strain. */
+      bool due_for_rebasing(const Material::Tensor2 &F_rel) const;
 
       /** sum_J N_J(X_I) nodal_J at each particle I. */
       Vector values_at_particles(const Vector &nodal) const;
@@ -463,7 +593,8 @@ namespace Spall
                          const dealii::Tensor<1, dim> *u,
                          dealii::Tensor<1, dim>       *force,
                          double                       &stabilization_energy,
-                         std::vector<unsigned int>    *flags);
+                         std::vector<unsigned int>    *flags,
+                         std::vector<unsigned int>    *due);
 
       /** Whether @p F is within the deformation limits. */
       bool within_limits(const Material::Tensor2 &F) const;
@@ -507,6 +638,24 @@ namespace Spall
       /** Per-block particles over the limits in the last force call. */
       std::vector<std::vector<unsigned int>> block_flagged;
       std::vector<unsigned int>              flagged;
+      /**
+       * With fracture: physical displacement minus sum_J N_J(X_I) u_J at
+       * each particle, which keeps it continuous when a row is rebuilt.
+       * Units: m.
+       */
+      Vector displacement_offset;
+      /**
+       * With re-basing: the inverse of each particle's F at its last
+       * re-basing (the identity before), so F_rel = F base_inverse.
+       */
+      std::vector<Material::Tensor2> base_inverse;
+      /** Whether each particle's row has been re-based (with re-basing). */
+      std::vector<unsigned char> rebased;
+      /** Per-block and all particles due for re-basing (last force call). */
+      std::vector<std::vector<unsigned int>> block_rebasing_due;
+      std::vector<unsigned int>              rebasing_due;
+      std::uint64_t                          rebased_row_count = 0;
+      unsigned int                           rebasing_count    = 0;
 
       /** Per-block force buffers (deterministic for a fixed block count). */
       std::vector<Vector> block_force;

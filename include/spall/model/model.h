@@ -328,9 +328,12 @@ namespace Spall
     /** The particle parts of the constraints that hold the @p changed
      *  particles, rebuilt without them if released (cracks not seen). */
     void update_constraint_rows(const std::vector<unsigned int> &changed);
+    /** Whether rows change during the run (fracture or re-basing). */
+    bool rebuilds_rows() const;
     /**
-     * After a force call: fracture's releases and cracks, and the contact
-     * points of the particles whose shape functions changed.
+     * After a force call: fracture's releases and cracks, the re-basing of
+     * the rows past the Re-basing strain, and the contact points and
+     * constraints of the particles whose shape functions changed.
      */
     void update_fracture();
 
