@@ -26,6 +26,22 @@ namespace Spall
        * used instead. An intact lattice neighbourhood gives 1e-2 to 1e-1.
        */
       constexpr double min_rebuilt_reciprocal_condition_number = 1e-4;
+
+      /** C = F^T F of the 3x3 tensor @p F. */
+      dealii::SymmetricTensor<2, 3>
+      right_cauchy_green(const Material::Tensor2 &F)
+      {
+        dealii::SymmetricTensor<2, 3> C;
+        for (unsigned int a = 0; a < 3; ++a)
+          for (unsigned int b = a; b < 3; ++b)
+            {
+              double c = 0;
+              for (unsigned int k = 0; k < 3; ++k)
+                c += F[k][a] * F[k][b];
+              C[a][b] = c;
+            }
+        return C;
+      }
     } // namespace
 
 
@@ -41,19 +57,30 @@ namespace Spall
         return true;
       // The largest eigenvalue of C = F^T F is at most its trace: the exact
       // eigenvalues only where the cheap bound does not decide.
-      dealii::SymmetricTensor<2, 3> C;
-      for (unsigned int a = 0; a < 3; ++a)
-        for (unsigned int b = a; b < 3; ++b)
-          {
-            double c = 0;
-            for (unsigned int k = 0; k < 3; ++k)
-              c += F[k][a] * F[k][b];
-            C[a][b] = c;
-          }
+      const dealii::SymmetricTensor<2, 3> C = right_cauchy_green(F);
       if (0.5 * (dealii::trace(C) - 1) <= max_principal_strain)
         return true;
       const auto lambda = dealii::eigenvalues(C);
       return 0.5 * (lambda[0] - 1) <= max_principal_strain;
+    }
+
+
+
+    template <int dim>
+    bool
+    Subdomain<dim>::due_for_rebasing(const Material::Tensor2 &F_rel) const
+    {
+      // E = (C - I)/2; its largest |eigenvalue| is at most its Frobenius
+      // norm, so the eigenvalues are needed only where that does not decide.
+      dealii::SymmetricTensor<2, 3> E = right_cauchy_green(F_rel);
+      for (unsigned int d = 0; d < 3; ++d)
+        E[d][d] -= 1;
+      E *= 0.5;
+      const double s = parameters.rebasing_strain;
+      if (E.norm() <= s)
+        return false;
+      const auto lambda = dealii::eigenvalues(E);
+      return std::max(std::abs(lambda[0]), std::abs(lambda[2])) > s;
     }
 
 
@@ -356,6 +383,8 @@ namespace Spall
     // subdomain.cc, with the members defined there).
 #define INSTANTIATE(dim)                                                    \
   template bool Subdomain<dim>::within_limits(const Material::Tensor2 &)    \
+    const;                                                                  \
+  template bool Subdomain<dim>::due_for_rebasing(const Material::Tensor2 &) \
     const;                                                                  \
   template std::vector<unsigned int> Subdomain<dim>::release(               \
     const std::vector<unsigned int> &);                                     \

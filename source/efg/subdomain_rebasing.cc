@@ -17,46 +17,6 @@ namespace Spall
 {
   namespace EFG
   {
-    namespace
-    {
-      /** C = F^T F of the 3x3 tensor @p F. */
-      dealii::SymmetricTensor<2, 3>
-      right_cauchy_green(const Material::Tensor2 &F)
-      {
-        dealii::SymmetricTensor<2, 3> C;
-        for (unsigned int a = 0; a < 3; ++a)
-          for (unsigned int b = a; b < 3; ++b)
-            {
-              double c = 0;
-              for (unsigned int k = 0; k < 3; ++k)
-                c += F[k][a] * F[k][b];
-              C[a][b] = c;
-            }
-        return C;
-      }
-    } // namespace
-
-
-
-    template <int dim>
-    bool
-    Subdomain<dim>::due_for_rebasing(const Material::Tensor2 &F_rel) const
-    {
-      // E = (C - I)/2; its largest |eigenvalue| is at most its Frobenius
-      // norm, so the eigenvalues are needed only where that does not decide.
-      dealii::SymmetricTensor<2, 3> E = right_cauchy_green(F_rel);
-      for (unsigned int d = 0; d < 3; ++d)
-        E[d][d] -= 1;
-      E *= 0.5;
-      const double s = parameters.rebasing_strain;
-      if (E.norm() <= s)
-        return false;
-      const auto lambda = dealii::eigenvalues(E);
-      return std::max(std::abs(lambda[0]), std::abs(lambda[2])) > s;
-    }
-
-
-
     template <int dim>
     std::vector<unsigned int>
     Subdomain<dim>::rows_holding(const std::vector<unsigned char> &marked) const
@@ -320,8 +280,6 @@ namespace Spall
 #define INSTANTIATE(dim)                                                       \
   template std::vector<unsigned int> Subdomain<dim>::rows_holding(             \
     const std::vector<unsigned char> &) const;                                 \
-  template bool Subdomain<dim>::due_for_rebasing(const Material::Tensor2 &)    \
-    const;                                                                     \
   template typename Subdomain<dim>::CurrentConfiguration                       \
                               Subdomain<dim>::current_configuration() const;   \
   template dealii::Point<dim> Subdomain<dim>::current_image(                   \
