@@ -22,18 +22,13 @@ import csv
 import math
 import os
 
-from matplotlib_or_exit import pyplot
+from matplotlib_or_exit import number, pyplot, save_png
 
 plt = pyplot()
 
 # One colour per discretisation (lines and bars), one line style per probe.
 COLOURS = {"coupled": "C0", "efg": "C1", "fe": "C2"}
 STYLES = ["-", "--", ":", "-."]
-
-
-def number(text):
-    """A cell of a spall CSV file; None if empty."""
-    return float(text) if text.strip() else None
 
 
 def read_columns(filename):
@@ -138,15 +133,6 @@ def plot_bars(axis, rows, column, label, log=False):
     axis.grid(True, axis="y", alpha=0.3)
 
 
-def save(figure, filename):
-    temporary = filename + ".tmp"
-    try:
-        figure.savefig(temporary, format="png", dpi=120)
-        os.replace(temporary, filename)
-    finally:
-        if os.path.exists(temporary):
-            os.remove(temporary)
-    plt.close(figure)
 
 
 def main():
@@ -176,7 +162,7 @@ def main():
     figure.tight_layout()
     png = os.path.join(args.directory, "compare.png")
     legend = sigma.get_legend_handles_labels()[1]
-    save(figure, png)
+    save_png(figure, png)
     # What the plot shows, for a reader of the log (and the tests).
     print("%s: title '%s'; %s; legend: %s" % (
         png, title, sigma.get_title(), ", ".join(legend) or "none"))

@@ -18,7 +18,7 @@ import math
 import os
 import sys
 
-from matplotlib_or_exit import pyplot
+from matplotlib_or_exit import pyplot, save_png
 
 plt = pyplot()
 
@@ -53,15 +53,6 @@ def ceb_fip_dif(rate, fc, tension):
     return 10.0 ** (6.156 * a - 2.0) * ratio ** (1.0 / 3.0)
 
 
-def save(figure, filename):
-    temporary = filename + ".tmp"
-    try:
-        figure.savefig(temporary, format="png", dpi=120)
-        os.replace(temporary, filename)
-    finally:
-        if os.path.exists(temporary):
-            os.remove(temporary)
-    plt.close(figure)
 
 
 def curves(path, c):
@@ -123,7 +114,7 @@ def plot_stress_strain(prefix, path):
     if any(line.get_label() and not line.get_label().startswith("_")
            for line in axes.get_lines()):
         axes.legend()
-    save(figure, prefix + ".png")
+    save_png(figure, prefix + ".png")
 
 
 def plot_dif(prefix, path, fc):
@@ -155,7 +146,7 @@ def plot_dif(prefix, path, fc):
     axes.set_title("rate sweep, CEB-FIP curves for fc = %g MPa" % (fc * 1e-6))
     axes.grid(True, which="both", alpha=0.3)
     axes.legend()
-    save(figure, prefix + "-dif.png")
+    save_png(figure, prefix + "-dif.png")
 
 
 def main():

@@ -17,28 +17,14 @@ renamed, so that an interrupted run never leaves half a file.
 """
 
 import argparse
-import csv
 import json
 import os
 
-from matplotlib_or_exit import pyplot
+from matplotlib_or_exit import number, pyplot, read_rows, save_png
 
 plt = pyplot()
 
 MARKERS = ["s", "^", "D", "v", "P", "*", "X", "<", ">"]
-
-
-def number(text):
-    """A cell of a spall CSV file; None if empty."""
-    return float(text) if text.strip() else None
-
-
-def read_runs(filename):
-    """The rows of sweep.csv as dicts by column name (without units)."""
-    with open(filename, newline="") as f:
-        reader = csv.reader(f)
-        header = [h.split(" [")[0] for h in next(reader)]
-        return [dict(zip(header, row)) for row in reader]
 
 
 def recht_ipson(a, p, vbl, vs):
@@ -53,7 +39,7 @@ def main():
     parser.add_argument("directory", help="the output directory of "
                         "spall sweep (holds sweep.csv and sweep.json)")
     args = parser.parse_args()
-    runs = read_runs(os.path.join(args.directory, "sweep.csv"))
+    runs = read_rows(os.path.join(args.directory, "sweep.csv"))
     with open(os.path.join(args.directory, "sweep.json")) as f:
         summary = json.load(f)
 
@@ -134,18 +120,9 @@ def main():
     axis.legend(loc="upper left", fontsize="small")
     axis.set_title("spall sweep: " + os.path.basename(summary.get("scene", "")))
     figure.tight_layout()
-    save(figure, os.path.join(args.directory, "sweep.png"))
+    save_png(figure, os.path.join(args.directory, "sweep.png"))
 
 
-def save(figure, filename):
-    temporary = filename + ".tmp"
-    try:
-        figure.savefig(temporary, format="png", dpi=120)
-        os.replace(temporary, filename)
-    finally:
-        if os.path.exists(temporary):
-            os.remove(temporary)
-    plt.close(figure)
 
 
 if __name__ == "__main__":

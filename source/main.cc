@@ -6,7 +6,9 @@
 #include <spall/base/input_error.h>
 #include <spall/run/run.h>
 #include <spall/scene/scene.h>
+#include <spall/study/accuracy_cost.h>
 #include <spall/study/compare.h>
+#include <spall/study/ensemble.h>
 #include <spall/study/material_point.h>
 #include <spall/study/sweep.h>
 
@@ -17,6 +19,7 @@
 
 #include <exception>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -69,12 +72,37 @@ Ballistic-limit sweeps:
                           limit and its uncertainty) and sweep.png there
                           (doc/user-guide.md)
 
+Stochastic ensembles:
+  spall ensemble [--set "Sub/Entry=value"] [--threads N] SCENE.prm
+                          run SCENE.prm once per sample of the entries of
+                          Stochastic/Parameters (and per velocity of
+                          Sweep/Striking velocities, if any), each into
+                          <Output directory>/[v<velocity>/]sample-<i>/
+                          (spread over the ranks under mpirun; finished
+                          samples are not recomputed when run again), and
+                          write samples.csv, ensemble.json (mean, sd,
+                          5/50/95 % of Vr), running_mean.csv and plots
+                          there (doc/user-guide.md)
+
+Accuracy-cost studies:
+  spall study [--set "Sub/Entry=value"] [--threads N] SCENE.prm
+                          run SCENE.prm at each spacing of Study/Spacings
+                          for each of Study/Discretizations (coupled: each
+                          of Study/Zone values), each into
+                          <Output directory>/<series>/h<spacing>/, measure
+                          the quantity of interest against Study/Analytic
+                          value or a Richardson extrapolation, and write
+                          study.csv, study.json (observed orders) and
+                          study.png (error against wall time, Pareto
+                          front) there (doc/user-guide.md)
+
 Exit status: 0 success, 1 invalid input, 2 the run failed (non-finite
 values, energy guard, a material point that failed, e.g. inverted), with
 its summary.json written (material-point: a step did not converge, the rows
 before it are written; compare: one of the three runs failed or was not
-valid, the others ran; sweep: a run failed, the others ran), 3 internal
-error.
+valid, the others ran; sweep, ensemble: a run failed, the others ran),
+3 internal error. An ensemble that Stochastic/Run limit stopped early exits
+with 0 and says so; run it again to go on.
 )";
   /** Break @p text into lines of at most 76 characters after @p prefix. */
   void
@@ -409,77 +437,135 @@ error.
 
 
   /**
-   * `spall compare [--set ...] [--threads N] SCENE.prm`: the arguments
-   * after "compare" are @p args; @p argc and @p argv are for MPI.
+   * A study driver's command (`spall @p name [--set ...] [--threads N]
+   * SCENE.prm`): the arguments after its name are @p args; @p argc and
+   * @p argv are for MPI. @p drive(file, overrides) runs it (it locates its
+   * messages itself) and returns the exit status.
    */
+  template <typename Drive>
   int
-  compare(const std::vector<std::string> &args, int &argc, char **&argv)
+  driver_command(const std::vector<std::string> &args,
+                 const std::string              &name,
+                 int                            &argc,
+                 char                         **&argv,
+                 Drive                         &&drive)
   {
     CommandArguments arguments;
-    if (const int status = parse_driver_arguments(args, "compare", arguments);
+    if (const int status = parse_driver_arguments(args, name, arguments);
         status >= 0)
       return status;
 
     dealii::Utilities::MPI::MPI_InitFinalize mpi(
       argc, argv, dealii::numbers::invalid_unsigned_int);
     const auto thread_limit = limit_threads(arguments.threads);
-    // compare_scene() locates its messages itself.
     const std::unique_ptr<Spall::ParameterFile> no_file;
     return exit_status(no_file, [&]() {
-      const Spall::CompareResult result = Spall::compare_scene(
-        arguments.file, arguments.overrides, std::cout, std::cerr);
-      if (result.any_failed())
-        {
-          for (const Spall::ComparedRun &run : result.runs)
-            if (run.result.status == "failed")
-              std::cerr << "spall compare: the " << run.discretization
-                        << " run failed: " << run.result.message << "\n";
-          std::cerr << "spall compare: not every run completed; the table "
-                       "in "
-                    << result.output_directory
-                    << "/compare.md says which and why\n";
-          return 2;
-        }
-      return 0;
+      return drive(arguments.file, arguments.overrides);
     });
   }
 
 
-  /**
-   * `spall sweep [--set ...] [--threads N] SCENE.prm`: the arguments after
-   * "sweep" are @p args; @p argc and @p argv are for MPI.
-   */
-  int
-  sweep(const std::vector<std::string> &args, int &argc, char **&argv)
-  {
-    CommandArguments arguments;
-    if (const int status = parse_driver_arguments(args, "sweep", arguments);
-        status >= 0)
-      return status;
 
-    dealii::Utilities::MPI::MPI_InitFinalize mpi(
-      argc, argv, dealii::numbers::invalid_unsigned_int);
-    const auto thread_limit = limit_threads(arguments.threads);
-    // sweep_scene() locates its messages itself.
-    const std::unique_ptr<Spall::ParameterFile> no_file;
-    return exit_status(no_file, [&]() {
-      const Spall::Study::SweepResult result = Spall::Study::sweep_scene(
-        arguments.file, arguments.overrides, std::cout, std::cerr);
-      if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0 &&
-          result.any_failed())
-        {
-          for (const Spall::Study::SweepRun &run : result.runs)
-            if (run.result.status == "failed")
-              std::cerr << "spall sweep: the run at " << run.striking_velocity
-                        << " m/s failed: " << run.result.message << "\n";
-          std::cerr << "spall sweep: not every run completed; "
+  /** Whether this is rank 0, which knows every run of a driver. */
+  bool
+  root()
+  {
+    return dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  }
+
+
+
+  /** `spall compare`: the exit status of compare_scene(). */
+  int
+  compare(const std::string &file, const std::vector<std::string> &overrides)
+  {
+    const Spall::CompareResult result =
+      Spall::compare_scene(file, overrides, std::cout, std::cerr);
+    if (result.any_failed())
+      {
+        for (const Spall::ComparedRun &run : result.runs)
+          if (run.result.status == "failed")
+            std::cerr << "spall compare: the " << run.discretization
+                      << " run failed: " << run.result.message << "\n";
+        std::cerr << "spall compare: not every run completed; the table in "
+                  << result.output_directory
+                  << "/compare.md says which and why\n";
+        return 2;
+      }
+    return 0;
+  }
+
+
+
+  /** `spall sweep`: the exit status of sweep_scene(). */
+  int
+  sweep(const std::string &file, const std::vector<std::string> &overrides)
+  {
+    const Spall::Study::SweepResult result =
+      Spall::Study::sweep_scene(file, overrides, std::cout, std::cerr);
+    if (root() && result.any_failed())
+      {
+        for (const Spall::Study::SweepRun &run : result.runs)
+          if (run.result.status == "failed")
+            std::cerr << "spall sweep: the run at " << run.striking_velocity
+                      << " m/s failed: " << run.result.message << "\n";
+        std::cerr << "spall sweep: not every run completed; "
+                  << result.output_directory
+                  << "/sweep.csv says which and why\n";
+      }
+    // Rank 0 knows every run; the others their own (no collective here: a
+    // rank that threw above is not waiting for it).
+    return result.any_failed() ? 2 : 0;
+  }
+
+
+
+  /** `spall ensemble`: the exit status of ensemble_scene(). */
+  int
+  ensemble(const std::string &file, const std::vector<std::string> &overrides)
+  {
+    const Spall::Study::EnsembleResult result =
+      Spall::Study::ensemble_scene(file, overrides, std::cout, std::cerr);
+    if (root())
+      {
+        for (const Spall::Study::EnsembleRun &run : result.runs)
+          if (run.run.result.status == "failed")
+            std::cerr << "spall ensemble: "
+                      << (run.sample ? "sample " + std::to_string(*run.sample)
+                                     : std::string("the deterministic run"))
+                      << " failed: " << run.run.result.message << "\n";
+        if (result.any_failed())
+          std::cerr << "spall ensemble: not every run completed; "
                     << result.output_directory
-                    << "/sweep.csv says which and why\n";
-        }
-      // Rank 0 knows every run; the others their own (no collective
-      // here: a rank that threw above is not waiting for it).
-      return result.any_failed() ? 2 : 0;
-    });
+                    << "/samples.csv says which and why\n";
+        if (result.incomplete())
+          std::cerr << "spall ensemble: runs were left for later "
+                       "(Stochastic/Run limit); run the same command again "
+                       "to go on\n";
+      }
+    return result.any_failed() ? 2 : 0;
+  }
+
+
+
+  /** `spall study`: the exit status of accuracy_cost_study(). */
+  int
+  study(const std::string &file, const std::vector<std::string> &overrides)
+  {
+    const Spall::Study::AccuracyCostResult result =
+      Spall::Study::accuracy_cost_study(file, overrides, std::cout, std::cerr);
+    if (root() && result.any_failed())
+      {
+        for (const Spall::Study::StudyRun &run : result.runs)
+          if (run.run.result.status == "failed")
+            std::cerr << "spall study: the run in "
+                      << run.run.result.output_directory
+                      << " failed: " << run.run.result.message << "\n";
+        std::cerr << "spall study: not every run completed; "
+                  << result.output_directory
+                  << "/study.csv says which and why\n";
+      }
+    return result.any_failed() ? 2 : 0;
   }
 } // namespace
 
@@ -490,10 +576,19 @@ main(int argc, char **argv)
 {
   if (argc > 1 && std::string(argv[1]) == "material-point")
     return material_point(std::vector<std::string>(argv + 2, argv + argc));
-  if (argc > 1 && std::string(argv[1]) == "compare")
-    return compare(std::vector<std::string>(argv + 2, argv + argc), argc, argv);
-  if (argc > 1 && std::string(argv[1]) == "sweep")
-    return sweep(std::vector<std::string>(argv + 2, argv + argc), argc, argv);
+  const std::map<std::string,
+                 int (*)(const std::string &, const std::vector<std::string> &)>
+    drivers = {{"compare", &compare},
+               {"sweep", &sweep},
+               {"ensemble", &ensemble},
+               {"study", &study}};
+  if (argc > 1)
+    if (const auto driver = drivers.find(argv[1]); driver != drivers.end())
+      return driver_command(std::vector<std::string>(argv + 2, argv + argc),
+                            driver->first,
+                            argc,
+                            argv,
+                            driver->second);
   bool             validate = false;
   CommandArguments arguments;
   try

@@ -10,7 +10,9 @@
 #include <spall/material/interface.h>
 #include <spall/output/output_parameters.h>
 #include <spall/scene/scene.h>
+#include <spall/scene/study_parameters.h>
 #include <spall/scene/sweep_parameters.h>
+#include <spall/stochastic/parameters.h>
 #include <spall/time/time_parameters.h>
 
 #include <algorithm>
@@ -469,6 +471,8 @@ namespace Spall
     Time::Parameters::declare_parameters(prm);
     Output::Parameters::declare_parameters(prm);
     SweepParameters::declare_parameters(prm);
+    StudyParameters::declare_parameters(prm);
+    Stochastic::Parameters::declare_parameters(prm);
   }
 
 

@@ -6,6 +6,7 @@
 #include <spall/output/output_parameters.h>
 #include <spall/study/compare.h>
 #include <spall/study/driver_tools.h>
+#include <spall/study/variant_runs.h>
 
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
@@ -18,7 +19,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <memory>
 #include <optional>
 #include <ostream>
 #include <sstream>
@@ -90,37 +90,7 @@ namespace Spall
                                                   "velocity constraints",
                                                   "output"};
 
-    /** A CSV file of spall (statistics.csv, probes.csv) by column name. */
-    using Columns = std::map<std::string, std::vector<double>>;
-
-    /**
-     * The columns of @p filename by name, without the " [unit]" part; empty
-     * if the file cannot be read.
-     */
-    Columns
-    read_columns(const std::string &filename)
-    {
-      Columns       columns;
-      std::ifstream in(filename);
-      std::string   line;
-      if (!std::getline(in, line))
-        return columns;
-      std::vector<std::string> names;
-      for (const std::string &cell : dealii::Utilities::split_string_list(line))
-        {
-          names.push_back(cell.substr(0, cell.find(" [")));
-          columns[names.back()];
-        }
-      while (std::getline(in, line))
-        {
-          const auto cells = dealii::Utilities::split_string_list(line);
-          if (cells.size() != names.size())
-            break; // a row cut off by a crash
-          for (std::size_t i = 0; i < cells.size(); ++i)
-            columns[names[i]].push_back(std::strtod(cells[i].c_str(), nullptr));
-        }
-      return columns;
-    }
+    using Columns = Study::CsvColumns;
 
 
 
@@ -158,18 +128,18 @@ namespace Spall
         const auto value = summary.get_optional<double>(key);
         return value ? std::optional<double>(*value) : std::nullopt;
       };
-      figures.n_fe_cells       = number("n_fe_cells");
-      figures.n_particles      = number("n_particles");
-      figures.n_steps          = number("n_steps");
-      figures.wall_time        = number("wall_time");
-      figures.max_energy_error = number("max_energy_balance_error");
-      figures.kinetic          = number("kinetic_energy");
-      figures.internal         = number("internal_energy");
-      if (const auto bytes = number("peak_memory_bytes"))
-        figures.peak_memory_mb = *bytes / 1e6;
-      figures.dissipated     = number("dissipated_energy");
-      figures.damaged_volume = number("damaged_volume");
-      figures.memory_scope   = summary.get("peak_memory_scope", "process");
+      const Study::RunSummary run = Study::RunSummary::read(directory);
+      figures.n_fe_cells          = run.n_fe_cells;
+      figures.n_particles         = run.n_particles;
+      figures.n_steps             = run.n_steps;
+      figures.wall_time           = run.wall_time;
+      figures.peak_memory_mb      = run.peak_memory_mb;
+      figures.max_energy_error    = number("max_energy_balance_error");
+      figures.kinetic             = number("kinetic_energy");
+      figures.internal            = number("internal_energy");
+      figures.dissipated          = number("dissipated_energy");
+      figures.damaged_volume      = number("damaged_volume");
+      figures.memory_scope        = summary.get("peak_memory_scope", "process");
       if (const auto reads = summary.get_child_optional("probe_reads"))
         for (const auto &entry : *reads)
           figures.probe_reads.push_back(entry.second.get_value<std::string>());
@@ -191,8 +161,9 @@ namespace Spall
 
       if (n_probes > 0)
         {
-          const Columns probes = read_columns(directory + "/probes.csv");
-          const auto    time   = probes.find("time");
+          const Columns probes =
+            Study::read_csv_columns(directory + "/probes.csv");
+          const auto time = probes.find("time");
           for (unsigned int p = 0; p < n_probes && time != probes.end(); ++p)
             {
               const auto sxx = probes.find("p" + std::to_string(p) + "_sxx");
@@ -269,28 +240,7 @@ namespace Spall
     bool
     finished(const ComparedRun &run)
     {
-      return run.result.status == "completed" ||
-             run.result.status == "step limit";
-    }
-
-
-
-    /**
-     * The message of an input error of the run with Discretization =
-     * @p discretization: "file:line: entry: what", located in @p base, the
-     * scene with the user's overrides only (Discretization is set by spall
-     * compare, not by the file or a --set of the user).
-     */
-    std::string
-    located(const Scene       &base,
-            const InputError  &error,
-            const std::string &discretization)
-    {
-      return Study::located(base,
-                            error,
-                            {{"Discretization",
-                              "spall compare (Discretization = " +
-                                discretization + ")"}});
+      return Study::finished(run.result);
     }
 
 
@@ -625,9 +575,10 @@ namespace Spall
                 std::ostream                   &out,
                 std::ostream                   &err)
   {
-    const bool root =
-      dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
-    const Scene base(scene_file, overrides);
+    Study::DriverOutput speak(out);
+    const bool          root = speak.root;
+    std::ostream       &talk = speak.talk;
+    const Scene         base(scene_file, overrides);
     Study::refuse_override(overrides,
                            "Discretization",
                            "spall compare runs the scene with every "
@@ -635,34 +586,39 @@ namespace Spall
                            "this --set");
     const std::string parent = Study::parent_output_directory(base);
 
+    // Each run on all ranks (fe runs on several), one after the other.
+    Study::VariantOptions options;
+    options.command = "spall compare";
+    options.spread  = false;
+
     // Check all three before anything runs or is written.
-    CompareResult                       result;
-    std::vector<std::unique_ptr<Scene>> scenes;
-    std::vector<std::string>            errors;
-    std::ostream                        silent(nullptr);
-    out << "spall compare: " << base.name() << ": checking the scene with "
-        << "Discretization = coupled, efg, fe\n";
+    CompareResult               result;
+    std::vector<Study::Variant> valid;
+    std::vector<std::size_t>    valid_index;
+    std::vector<std::string>    errors;
+    talk << "spall compare: " << base.name() << ": checking the scene with "
+         << "Discretization = coupled, efg, fe\n";
     for (const std::string &d : discretizations)
       {
-        const std::string directory =
-          (std::filesystem::path(parent) / d).string();
-        std::vector<std::string> run_overrides = overrides;
-        run_overrides.push_back("Discretization=" + d);
-        run_overrides.push_back("Output/Output directory=" + directory);
-        ComparedRun run{d, {"", "", directory}};
+        const Study::Variant variant{
+          "Discretization = " + d,
+          {"Discretization=" + d},
+          (std::filesystem::path(parent) / d).string(),
+          {{"Discretization", "spall compare (Discretization = " + d + ")"}}};
+        ComparedRun run{d, {"", "", variant.directory}};
         try
           {
-            scenes.emplace_back();
-            scenes.back() = std::make_unique<Scene>(scene_file, run_overrides);
-            run_scene(*scenes.back(), true, silent, MPI_COMM_WORLD, silent);
-            out << "  " << d << ": valid\n";
+            Study::validate_variant(scene_file, overrides, variant, options);
+            talk << "  " << d << ": valid\n";
+            valid.push_back(variant);
+            valid_index.push_back(result.runs.size());
           }
         catch (const InputError &e)
           {
             run.result.status  = "failed";
-            run.result.message = located(base, e, d);
+            run.result.message = e.what();
             errors.push_back(run.result.message);
-            out << "  " << d << ": not valid: " << run.result.message << "\n";
+            talk << "  " << d << ": not valid: " << run.result.message << "\n";
           }
         result.runs.push_back(run);
       }
@@ -682,29 +638,14 @@ namespace Spall
     result.output_directory = parent;
     if (root)
       std::filesystem::create_directories(parent);
-    for (std::size_t i = 0; i < result.runs.size(); ++i)
-      {
-        ComparedRun &run = result.runs[i];
-        if (run.result.status == "failed")
-          {
-            out << "\nspall compare: run " << i + 1 << " of "
-                << result.runs.size()
-                << ": Discretization = " << run.discretization
-                << " skipped (not valid)\n";
-            continue;
-          }
-        out << "\nspall compare: run " << i + 1 << " of " << result.runs.size()
-            << ": Discretization = " << run.discretization << " -> "
-            << run.result.output_directory << "/\n";
-        run.result =
-          Study::run_variant(*scenes[i],
-                             run.result.output_directory,
-                             out,
-                             MPI_COMM_WORLD,
-                             [&](const InputError &e) {
-                               return located(base, e, run.discretization);
-                             });
-      }
+    for (const ComparedRun &run : result.runs)
+      if (run.result.status == "failed")
+        talk << "\nspall compare: Discretization = " << run.discretization
+             << " skipped (not valid)\n";
+    const std::vector<Study::VariantRun> runs =
+      Study::run_variants(scene_file, overrides, valid, options, out);
+    for (std::size_t k = 0; k < runs.size(); ++k)
+      result.runs[valid_index[k]].result = runs[k].result;
     if (!root)
       return result;
 

@@ -1,10 +1,15 @@
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
+#include <spall/base/effects.h>
 #include <spall/output/python_plot.h>
 #include <spall/study/driver_tools.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <ostream>
 #include <stdexcept>
 
@@ -28,6 +33,71 @@ namespace Spall
           if (path == entry)
             throw InputError("", "--set '" + o + "': " + why);
         }
+    }
+
+
+
+    DriverOutput::DriverOutput(std::ostream &out)
+      : rank(dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD))
+      , n_ranks(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD))
+      , root(rank == 0)
+      , silent(nullptr)
+      , talk(root ? out : silent)
+    {}
+
+
+
+    bool
+    finished(const RunResult &result)
+    {
+      return result.status == "completed" || result.status == "step limit";
+    }
+
+
+
+    std::string
+    exact_text(const double value)
+    {
+      char       buffer[64];
+      const auto end = std::to_chars(buffer, buffer + sizeof(buffer), value);
+      return std::string(buffer, end.ptr);
+    }
+
+
+
+    std::string
+    fixed_text(const double value)
+    {
+      char       buffer[400];
+      const auto end = std::to_chars(buffer,
+                                     buffer + sizeof(buffer),
+                                     value,
+                                     std::chars_format::fixed);
+      return std::string(buffer, end.ptr);
+    }
+
+
+
+    void
+    require_free_projectile(const Scene &scene, const std::string &command)
+    {
+      Effects effects;
+      effects.parse_parameters(scene.prm);
+      if (!effects.contact)
+        throw InputError("Effects/Contact",
+                         command +
+                           " varies the striking velocity of the projectile, "
+                           "and this scene has none: set Effects/Contact = "
+                           "true and describe the projectile in subsection "
+                           "Projectile");
+      scene.prm.enter_subsection("Projectile");
+      const bool prescribed = scene.prm.get_bool("Prescribed path");
+      scene.prm.leave_subsection();
+      if (prescribed)
+        throw InputError("Projectile/Prescribed path",
+                         "a projectile on a prescribed path keeps its striking "
+                         "velocity, so " +
+                           command + " would measure nothing: set it to false");
     }
 
 
@@ -60,6 +130,33 @@ namespace Spall
                                    ? driver->second
                                    : base.location(error.entry());
       return where + ": " + error.entry() + ": " + error.what();
+    }
+
+
+
+    CsvColumns
+    read_csv_columns(const std::string &filename)
+    {
+      CsvColumns    columns;
+      std::ifstream in(filename);
+      std::string   line;
+      if (!std::getline(in, line))
+        return columns;
+      std::vector<std::string> names;
+      for (const std::string &cell : dealii::Utilities::split_string_list(line))
+        {
+          names.push_back(cell.substr(0, cell.find(" [")));
+          columns[names.back()];
+        }
+      while (std::getline(in, line))
+        {
+          const auto cells = dealii::Utilities::split_string_list(line);
+          if (cells.size() != names.size())
+            break;
+          for (std::size_t i = 0; i < cells.size(); ++i)
+            columns[names[i]].push_back(std::strtod(cells[i].c_str(), nullptr));
+        }
+      return columns;
     }
 
 

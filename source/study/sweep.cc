@@ -7,20 +7,16 @@
 #include <spall/scene/sweep_parameters.h>
 #include <spall/study/driver_tools.h>
 #include <spall/study/sweep.h>
+#include <spall/study/variant_runs.h>
 
-#include <boost/property_tree/json_parser.hpp>
-#include <boost/property_tree/ptree.hpp>
-#include <boost/serialization/string.hpp>
-#include <boost/serialization/vector.hpp>
 
 #include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <memory>
+#include <map>
 #include <ostream>
 #include <sstream>
 
@@ -198,7 +194,7 @@ namespace Spall
     bool
     SweepRun::finished() const
     {
-      return result.status == "completed" || result.status == "step limit";
+      return Study::finished(result);
     }
 
 
@@ -216,49 +212,17 @@ namespace Spall
 
     namespace
     {
-      /**
-       * The shortest fixed-point text of @p v that reads back to it ("350",
-       * not "3.5e+02": it names directories).
-       */
-      std::string
-      shortest(const double v)
-      {
-        char       buffer[400];
-        const auto result = std::to_chars(buffer,
-                                          buffer + sizeof(buffer),
-                                          v,
-                                          std::chars_format::fixed);
-        return std::string(buffer, result.ptr);
-      }
-
-
-
       /** The figures of a run's summary.json, if it wrote one. */
       void
       read_summary(SweepRun &run)
       {
-        const std::string file = run.result.output_directory + "/summary.json";
-        if (!std::filesystem::exists(file))
-          return;
-        boost::property_tree::ptree summary;
-        try
-          {
-            boost::property_tree::read_json(file, summary);
-          }
-        catch (const std::exception &)
-          {
-            return;
-          }
-        const auto number = [&](const char *key) {
-          const auto value = summary.get_optional<double>(key);
-          return value ? std::optional<double>(*value) : std::nullopt;
-        };
-        run.summary_striking_velocity = number("projectile.striking_velocity");
-        run.residual_velocity         = number("projectile.residual_velocity");
-        run.max_penetration           = number("projectile.max_penetration");
-        run.wall_time                 = number("wall_time");
-        if (const auto p = summary.get_optional<bool>("projectile.perforated"))
-          run.perforated = *p;
+        const RunSummary summary =
+          RunSummary::read(run.result.output_directory);
+        run.summary_striking_velocity = summary.striking_velocity;
+        run.residual_velocity         = summary.residual_velocity;
+        run.max_penetration           = summary.max_penetration;
+        run.wall_time                 = summary.wall_time;
+        run.perforated                = summary.perforated;
       }
 
 
@@ -396,7 +360,7 @@ namespace Spall
       std::string
       speed(const double v)
       {
-        return shortest(v) + " m/s";
+        return fixed_text(v) + " m/s";
       }
 
 
@@ -419,21 +383,19 @@ namespace Spall
                 std::ostream                   &out,
                 std::ostream                   &err)
     {
-      const MPI_Comm     world = MPI_COMM_WORLD;
-      const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(world);
-      const unsigned int n_ranks =
-        dealii::Utilities::MPI::n_mpi_processes(world);
-      const bool root = rank == 0;
       // Rank 0 speaks for all; the other ranks only say what they run.
-      std::ostream  silent(nullptr);
-      std::ostream &talk = root ? out : silent;
+      DriverOutput       speak(out);
+      const MPI_Comm     world   = MPI_COMM_WORLD;
+      const unsigned int n_ranks = speak.n_ranks;
+      const bool         root    = speak.root;
+      std::ostream      &talk    = speak.talk;
 
-      const Scene base(scene_file, overrides);
-      const auto  locate = [&](const InputError &e) {
-        return located(base,
-                       e,
-                       {{"Projectile/Striking velocity",
-                         "spall sweep (from Sweep/Striking velocities)"}});
+      const Scene                              base(scene_file, overrides);
+      const std::map<std::string, std::string> set_by_driver = {
+        {"Projectile/Striking velocity",
+         "spall sweep (from Sweep/Striking velocities)"}};
+      const auto locate = [&](const InputError &e) {
+        return located(base, e, set_by_driver);
       };
       refuse_override(overrides,
                       "Projectile/Striking velocity",
@@ -450,22 +412,7 @@ namespace Spall
         try
           {
             parameters.parse_parameters(base.prm, scene_directory);
-            Effects effects;
-            effects.parse_parameters(base.prm);
-            if (!effects.contact)
-              throw InputError(
-                "Effects/Contact",
-                "spall sweep varies the striking velocity of the projectile, "
-                "and this scene has none: set Effects/Contact = true and "
-                "describe the projectile in subsection Projectile");
-            base.prm.enter_subsection("Projectile");
-            const bool prescribed = base.prm.get_bool("Prescribed path");
-            base.prm.leave_subsection();
-            if (prescribed)
-              throw InputError(
-                "Projectile/Prescribed path",
-                "a projectile on a prescribed path keeps its striking "
-                "velocity, so a sweep would measure nothing: set it to false");
+            require_free_projectile(base, "spall sweep");
           }
         catch (const InputError &e)
           {
@@ -497,35 +444,26 @@ namespace Spall
             }
         }
 
-      // One scene per velocity; the first is checked before anything runs
+      // One variant per velocity; the first is checked before anything runs
       // (the velocity changes nothing that set-up checks).
-      SweepResult                         result;
-      std::vector<std::unique_ptr<Scene>> scenes;
+      SweepResult          result;
+      std::vector<Variant> variants;
       for (const double v : velocities)
         {
           SweepRun run;
           run.striking_velocity = v;
           run.result.output_directory =
-            (std::filesystem::path(parent) / ("v" + shortest(v))).string();
-          std::vector<std::string> run_overrides = overrides;
-          run_overrides.push_back("Projectile/Striking velocity=" +
-                                  shortest(v));
-          run_overrides.push_back("Output/Output directory=" +
-                                  run.result.output_directory);
-          scenes.push_back(std::make_unique<Scene>(scene_file, run_overrides));
+            (std::filesystem::path(parent) / ("v" + fixed_text(v))).string();
+          variants.push_back({"Vs = " + speed(v),
+                              {"Projectile/Striking velocity=" + fixed_text(v)},
+                              run.result.output_directory});
           result.runs.push_back(run);
         }
       talk << "spall sweep: " << base.name() << ": checking the scene\n";
-      {
-        try
-          {
-            run_scene(*scenes[0], true, silent, MPI_COMM_SELF, silent);
-          }
-        catch (const InputError &e)
-          {
-            throw InputError("", locate(e));
-          }
-      }
+      VariantOptions options;
+      options.command       = "spall sweep";
+      options.set_by_driver = set_by_driver;
+      validate_variant(scene_file, overrides, variants[0], options);
       talk << "  valid; " << velocities.size() << " striking velocit"
            << (velocities.size() == 1 ? "y" : "ies");
       if (n_ranks > 1)
@@ -538,41 +476,10 @@ namespace Spall
         std::filesystem::create_directories(parent);
       MPI_Barrier(world);
 
-      // Rank r runs r, r + K, ...; only rank 0 shows its runs' own output.
-      std::vector<std::string> mine; // index, status, message per run
-      for (std::size_t i = rank; i < velocities.size(); i += n_ranks)
-        {
-          SweepRun &run = result.runs[i];
-          out << "\nspall sweep: run " << i + 1 << " of " << velocities.size()
-              << ": Vs = " << speed(run.striking_velocity) << " -> "
-              << run.result.output_directory << "/"
-              << (n_ranks > 1 ? " (rank " + std::to_string(rank) + ")" : "")
-              << "\n";
-          run.result = run_variant(*scenes[i],
-                                   run.result.output_directory,
-                                   talk,
-                                   MPI_COMM_SELF,
-                                   locate);
-          if (n_ranks > 1)
-            out << "spall sweep: run " << i + 1 << " (rank " << rank
-                << "): " << run.result.status << "\n";
-          mine.insert(mine.end(),
-                      {std::to_string(i),
-                       run.result.status,
-                       run.result.message});
-        }
-      if (n_ranks > 1)
-        {
-          const auto all = dealii::Utilities::MPI::gather(world, mine, 0);
-          if (root)
-            for (const auto &from : all)
-              for (std::size_t k = 0; k + 2 < from.size(); k += 3)
-                {
-                  RunResult &r = result.runs[std::stoul(from[k])].result;
-                  r.status     = from[k + 1];
-                  r.message    = from[k + 2];
-                }
-        }
+      const std::vector<VariantRun> runs =
+        run_variants(scene_file, overrides, variants, options, out);
+      for (std::size_t i = 0; i < runs.size(); ++i)
+        result.runs[i].result = runs[i].result;
       if (!root)
         return result;
 

@@ -729,9 +729,11 @@ spall_cli_test(plot_scripts_without_matplotlib
   --stderr [=[^plot_sweep\.py: NO PLOT MADE: matplotlib is not installed]=]
   --stderr [=[^plot_material_point\.py: NO PLOT MADE: matplotlib is not installed]=]
   --stderr [=[^plot_cracks\.py: NO PLOT MADE: matplotlib is not installed]=]
+  --stderr [=[^plot_ensemble\.py: NO PLOT MADE: matplotlib is not installed]=]
+  --stderr [=[^plot_study\.py: NO PLOT MADE: matplotlib is not installed]=]
   -- bash -c [=[mkdir -p fake/matplotlib
 echo 'raise ImportError("matplotlib hidden by the test")' > fake/matplotlib/__init__.py
-for script in plot_compare plot_sweep plot_material_point plot_cracks
+for script in plot_compare plot_sweep plot_material_point plot_cracks plot_ensemble plot_study
 do
   PYTHONPATH=fake python3 "$0/$script.py" .
   status=$?
@@ -935,3 +937,136 @@ spall_cli_test(hanchak_end_at_exit
      --set "Geometry/Mesh/Mesh size=0.005" --set "Projectile/Striking velocity=1058"
      --set "Output/Test mode=true" --set "Output/Write particles=false"
      --set "Output/Write FE mesh=false")
+
+# spall ensemble on good/ensemble_sphere.prm: 4 samples of a sphere's
+# striking velocity and the block's Young's modulus (Monte Carlo, seed 5)
+# and the deterministic run, about 0.5 s per run. samples.csv has no wall
+# time in Test mode, so it depends on the runs' results alone: on 1 and on
+# 2 MPI ranks (rank 1 computes runs 2 and 4) it is the same byte for byte;
+# with another seed every sampled value differs (cmp must fail, and no
+# value of the first file occurs in the second).
+set(SPALL_ENSEMBLE ${SPALL}/good/ensemble_sphere.prm)
+set(SPALL_SAMPLES_HEADER [=[^sample,Projectile/Striking velocity,Material/Linear elastic/Young's modulus,striking_velocity \[m/s\],residual_velocity \[m/s\],perforated,status,wall_time \[s\],message$]=])
+spall_cli_test(ensemble_mpi_same_samples
+  --copy ${SPALL_ENSEMBLE}
+  --stdout [=[^spall ensemble: run 2 of 5: sample 0 -> mpi/sample-0/ \(rank 1\)$]=]
+  --stdout [=[^  valid. 4 samples \(monte carlo, seed 5\) of Projectile/Striking velocity ~ normal\(5, 0\.5\). Material/Linear elastic/Young's modulus ~ lognormal\(2000000000, 0\.1\). 1 striking velocity, 5 runs on 2 MPI ranks]=]
+  --file-matches serial/samples.csv "${SPALL_SAMPLES_HEADER}"
+  --file-matches serial/samples.csv [=[^3,[0-9.e+-]+,[0-9.e+-]+,[0-9.e+-]+,[0-9.e+-]+,false,completed,,$]=]
+  --file-matches mpi/ensemble.json [=["n_finished": 4,]=]
+  --file-matches mpi/sample-3/overrides.txt [=[^--set "Projectile/Striking velocity=[0-9.]+"$]=]
+  -- bash ${CMAKE_CURRENT_SOURCE_DIR}/check_ensemble.sh mpi ${BIN} ensemble_sphere.prm)
+set_tests_properties(cli/ensemble_mpi_same_samples PROPERTIES TIMEOUT 120)
+
+# Resume (check_ensemble.sh resume): a first invocation stopped by
+# Stochastic/Run limit = 3 (the deterministic run, samples 0 and 1), then
+# the same command without the limit: it says the three are done and does
+# not run them again (no "-> resume/sample-0/" line), runs samples 2 and
+# 3, and gives the same samples.csv as an uninterrupted ensemble. A third
+# invocation recomputes nothing.
+spall_cli_test(ensemble_resume_run_limit
+  --copy ${SPALL_ENSEMBLE}
+  --stdout [=[^spall ensemble: sample 1: already done, not recomputed \(resume/sample-1/summary\.json\)$]=]
+  --stdout [=[^spall ensemble: run 2 of 2: sample 3 -> resume/sample-3/$]=]
+  -- bash ${CMAKE_CURRENT_SOURCE_DIR}/check_ensemble.sh resume ${BIN} ensemble_sphere.prm)
+set_tests_properties(cli/ensemble_resume_run_limit PROPERTIES TIMEOUT 120)
+
+# Killed midway: the ensemble is sent SIGKILL as soon as sample 0 has
+# finished; run again, it reports at least the finished runs as done,
+# recomputes the rest and gives the samples.csv of an uninterrupted
+# ensemble.
+spall_cli_test(ensemble_killed_and_resumed
+  --copy ${SPALL_ENSEMBLE}
+  --stdout [=[^spall ensemble: sample 0: already done, not recomputed \(killed/sample-0/summary\.json\)$]=]
+  -- bash ${CMAKE_CURRENT_SOURCE_DIR}/check_ensemble.sh killed ${BIN} ensemble_sphere.prm)
+set_tests_properties(cli/ensemble_killed_and_resumed PROPERTIES TIMEOUT 120)
+
+# Bad ensembles: exit 1, located at Stochastic/Parameters, nothing written.
+spall_bad_scene(ensemble_unknown_entry 43 "Stochastic/Parameters: parameter 2 \\(Material/Linear elastic/Youngs modulus\\): "
+  "no entry 'Youngs modulus' in subsection 'Material/Linear elastic' \\(did you mean 'Young's modulus'\\?\\)" ensemble)
+spall_bad_scene(ensemble_negative_sd 43 "Stochastic/Parameters: parameter 1 "
+  "'normal\\(5, -0\\.5\\)': the standard deviation sd = -0\\.5 must be > 0" ensemble)
+spall_cli_test(ensemble_no_parameters
+  --copy ${SPALL_SPHERE} --exit 1
+  --stderr [=[^spall: error: sphere-rebound-axisymmetric\.prm \(entry 'Stochastic/Parameters' not set: default value\): Stochastic/Parameters: spall ensemble needs the entries to sample]=]
+  --no-output sphere-rebound-axisymmetric
+  -- ${BIN} ensemble sphere-rebound-axisymmetric.prm)
+spall_cli_test(ensemble_set_sampled_entry
+  --copy ${SPALL_ENSEMBLE} --exit 1
+  --stderr [=[^spall: error: --set 'Projectile/Striking velocity=3': spall ensemble samples this entry \(Stochastic/Parameters\). drop this --set$]=]
+  --no-output ensemble-sphere
+  -- ${BIN} ensemble --set "Projectile/Striking velocity=3" ensemble_sphere.prm)
+spall_cli_test(ensemble_sample_and_sweep_velocity
+  --copy ${SPALL_ENSEMBLE} --exit 1
+  --stderr [=[^spall: error: ensemble_sphere\.prm:47: Stochastic/Parameters: parameter 1 \(Projectile/Striking velocity\): the velocity is also swept]=]
+  --no-output ensemble-sphere
+  -- ${BIN} ensemble --set "Sweep/Striking velocities=3, 5" ensemble_sphere.prm)
+# Two striking velocities and a Latin hypercube: the runs go to v3/ and
+# v5/, samples.csv has 4 rows per velocity with the run's own Vs, and
+# ensemble.json one object per velocity with the deterministic run; the
+# plots where the configure step finds matplotlib.
+set(ensemble_plots)
+if(SPALL_NO_MATPLOTLIB EQUAL 0)
+  set(ensemble_plots --file ensemble-sphere/ensemble-band.png --file ensemble-sphere/running-mean.png)
+endif()
+spall_cli_test(ensemble_sweep_latin_hypercube
+  --copy ${SPALL_ENSEMBLE}
+  --stdout [=[^spall ensemble: run 10 of 10: sample 3 at Vs = 5 m/s -> ensemble-sphere/v5/sample-3/$]=]
+  --file ensemble-sphere/v3/deterministic/summary.json
+  --file-matches ensemble-sphere/v5/sample-2/overrides.txt [=[^--set "Projectile/Striking velocity=5"$]=]
+  --file-matches ensemble-sphere/samples.csv [=[^3,[0-9.e+-]+,3\.000000000e\+00,[0-9.e+-]+,false,completed,,$]=]
+  --file-matches ensemble-sphere/samples.csv [=[^3,[0-9.e+-]+,5\.000000000e\+00,[0-9.e+-]+,false,completed,,$]=]
+  --file-matches ensemble-sphere/ensemble.json [=["sampling": "latin hypercube",]=]
+  --file-matches ensemble-sphere/ensemble.json [=["v3": {]=]
+  --file-matches ensemble-sphere/ensemble.json [=["v5": {]=]
+  --file-matches ensemble-sphere/ensemble.json [=["within_p5_p95": true]=]
+  --file-matches ensemble-sphere/running_mean.csv [=[^5\.000000000e\+00,4,]=]
+  ${ensemble_plots}
+  -- ${BIN} ensemble --set "Sweep/Striking velocities=3, 5" --set "Stochastic/Parameters=Material/Linear elastic/Young's modulus: lognormal(2e9, 0.1)"
+     --set "Stochastic/Sampling=latin hypercube" ensemble_sphere.prm)
+
+# spall study on the 2D EFG wave bar (parameter_files/wave-bar-efg-2d.prm)
+# at 4 spacings, 0.02 to 0.0025 m (100 to 6400 particles, about 3 s in
+# all): the quantity is the external work the prescribed velocity pulse
+# does on the bar, whose exact value is rho c V^2 A 3T/8 = 7.378516 J
+# (d'Alembert: the impedance rho c = 9.838021e6 Pa s/m, A = 0.04 m^2, the
+# integral of sin^4 over the pulse duration T = 5e-5 s). Measured: errors
+# 0.23, 0.037, 0.0084, 0.0020 J, fitted order 2.3, Richardson order 2.2
+# (second order, as central differences and the linear-complete EFG
+# field should give). Asserted: orders within [1.5, 3] (a first-order or
+# an error that does not converge fails), |error| falling with the
+# spacing, the study's numbers those of the runs, the Pareto flags right;
+# then the same runs without the analytic value (not recomputed: the
+# study resumes) against the Richardson extrapolation.
+set(study_plot)
+if(SPALL_NO_MATPLOTLIB EQUAL 0)
+  set(study_plot --file wave-bar-efg-2d/study.png)
+endif()
+spall_cli_test(study_wave_bar
+  --copy ${CMAKE_SOURCE_DIR}/parameter_files/wave-bar-efg-2d.prm
+  --stdout [=[^spall study: wave-bar-efg-2d\.prm: checking the scene: valid. 1 series x 4 spacings = 4 runs$]=]
+  --stdout [=[^spall study: efg, Geometry/Particle spacing = 0\.0025: already done, not recomputed]=]
+  --file-matches wave-bar-efg-2d/study.csv [=[^series,discretization,zone,spacing \[m\],status,summary:external_work,error,relative_error \[-\],wall_time \[s\],peak_memory \[MB\],n_particles \[-\],n_fe_cells \[-\],n_steps \[-\],pareto,directory,message$]=]
+  --file-matches wave-bar-efg-2d/study.csv [=[^efg,efg,,2\.500000000e-03,completed,7\.38[0-9]+e\+00,[0-9.e+-]+,[0-9.e+-]+,[0-9.e+-]+,[0-9.e+-]+,6400,0,[0-9]+,(true|false),wave-bar-efg-2d/efg/h0\.0025,$]=]
+  ${study_plot}
+  -- bash -c [=[args=(--threads 1 --set "Study/Spacings=0.02, 0.01, 0.005, 0.0025"
+  --set "Study/Quantity of interest=summary:external_work"
+  --set "Output/Write particles=false" --set "Output/Test mode=true" wave-bar-efg-2d.prm)
+"$0" study --set "Study/Analytic value=7.378516" "${args[@]}" > analytic.log 2>&1 || {
+  cat analytic.log
+  exit 9
+}
+python3 "$1" wave-bar-efg-2d 4 1.5 3 --analytic 7.378516 || exit
+"$0" study "${args[@]}" || exit
+python3 "$1" wave-bar-efg-2d 4 1.5 3]=] ${BIN} ${CMAKE_CURRENT_SOURCE_DIR}/check_study.py)
+set_tests_properties(cli/study_wave_bar PROPERTIES TIMEOUT 120)
+spall_cli_test(study_too_few_spacings
+  --copy ${CMAKE_SOURCE_DIR}/parameter_files/wave-bar-efg-2d.prm --exit 1
+  --stderr [=[^spall: error: --set: Study/Spacings: spall study needs at least 3 spacings]=]
+  --no-output wave-bar-efg-2d
+  -- ${BIN} study --set "Study/Spacings=0.02, 0.01" wave-bar-efg-2d.prm)
+spall_cli_test(study_set_resolution
+  --copy ${CMAKE_SOURCE_DIR}/parameter_files/wave-bar-efg-2d.prm --exit 1
+  --stderr [=[^spall: error: --set 'Geometry/Particle spacing=0\.01': spall study sets it in every run \(subsection Study\). drop this --set$]=]
+  --no-output wave-bar-efg-2d
+  -- ${BIN} study --set "Study/Spacings=0.02, 0.01, 0.005" --set "Geometry/Particle spacing=0.01" wave-bar-efg-2d.prm)

@@ -31,6 +31,48 @@ namespace Spall
                          const std::string              &why);
 
     /**
+     * Where a driver speaks under MPI: rank 0 of MPI_COMM_WORLD on the
+     * stream it is given, the other ranks nowhere (they say only which runs
+     * they compute, on the stream itself).
+     */
+    struct DriverOutput
+    {
+      explicit DriverOutput(std::ostream &out);
+
+      const unsigned int rank, n_ranks;
+      const bool         root;
+      /** Writes nothing. */
+      std::ostream silent;
+      /** Rank 0's stream, silent on the others. */
+      std::ostream &talk;
+    };
+
+    /** Whether a run got to its end: status "completed" or "step limit". */
+    bool finished(const RunResult &result);
+
+    /**
+     * The shortest text of @p value that reads back to the same double
+     * (std::to_chars), as --set gets a value a driver sets: "0.0025",
+     * "5.6055194162559934", "1e-05".
+     */
+    std::string exact_text(const double value);
+
+    /**
+     * The shortest fixed-point text of @p value that reads back to it
+     * ("350", not "3.5e+02"): for directory names.
+     */
+    std::string fixed_text(const double value);
+
+    /**
+     * Throws InputError naming the entry (Effects/Contact, Projectile/
+     * Prescribed path) unless @p scene has a projectile free to slow down,
+     * which a driver that varies the striking velocity (@p command, "spall
+     * sweep") needs.
+     */
+    void require_free_projectile(const Scene       &scene,
+                                 const std::string &command);
+
+    /**
      * The scene's Output/Output directory, the parent of the runs'
      * directories; throws InputError, located in @p scene, if it is empty.
      */
@@ -79,6 +121,16 @@ namespace Spall
         }
       return result;
     }
+
+    /** A CSV file of spall (statistics.csv, probes.csv) by column name. */
+    using CsvColumns = std::map<std::string, std::vector<double>>;
+
+    /**
+     * The columns of the CSV file @p filename by name, without the " [unit]"
+     * part; empty if the file cannot be read. Reading stops at a row with
+     * another number of cells (a row cut off by a crash).
+     */
+    CsvColumns read_csv_columns(const std::string &filename);
 
     /**
      * A number as a CSV cell: ten digits as statistics.csv ("%.9e"), or
