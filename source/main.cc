@@ -529,11 +529,11 @@ with 0 and says so; run it again to go on.
     if (root())
       {
         for (const Spall::Study::EnsembleRun &run : result.runs)
-          if (run.run.result.status == "failed")
+          if (run.result.status == "failed")
             std::cerr << "spall ensemble: "
                       << (run.sample ? "sample " + std::to_string(*run.sample)
                                      : std::string("the deterministic run"))
-                      << " failed: " << run.run.result.message << "\n";
+                      << " failed: " << run.result.message << "\n";
         if (result.any_failed())
           std::cerr << "spall ensemble: not every run completed; "
                     << result.output_directory
@@ -557,10 +557,10 @@ with 0 and says so; run it again to go on.
     if (root() && result.any_failed())
       {
         for (const Spall::Study::StudyRun &run : result.runs)
-          if (run.run.result.status == "failed")
+          if (run.result.status == "failed")
             std::cerr << "spall study: the run in "
-                      << run.run.result.output_directory
-                      << " failed: " << run.run.result.message << "\n";
+                      << run.result.output_directory
+                      << " failed: " << run.result.message << "\n";
         std::cerr << "spall study: not every run completed; "
                   << result.output_directory
                   << "/study.csv says which and why\n";

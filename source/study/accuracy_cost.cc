@@ -17,13 +17,6 @@ namespace Spall
 {
   namespace Study
   {
-    bool
-    AccuracyCostResult::any_failed() const
-    {
-      return std::any_of(runs.begin(), runs.end(), [](const StudyRun &r) {
-        return r.run.result.status == "failed";
-      });
-    }
 
 
 
@@ -68,16 +61,16 @@ namespace Spall
                 relative = *run.error / std::abs(*run.quantity - *run.error);
               out << csv_string(s.name) << ',' << s.discretization << ','
                   << csv_string(s.zone) << ',' << csv_number(run.spacing) << ','
-                  << run.run.result.status << ',' << csv_number(run.quantity)
-                  << ',' << csv_number(run.error) << ',' << csv_number(relative)
-                  << ',' << csv_number(run.summary.wall_time) << ','
+                  << run.result.status << ',' << csv_number(run.quantity) << ','
+                  << csv_number(run.error) << ',' << csv_number(relative) << ','
+                  << csv_number(run.summary.wall_time) << ','
                   << csv_number(run.summary.peak_memory_mb) << ','
                   << csv_number(run.summary.n_particles, true) << ','
                   << csv_number(run.summary.n_fe_cells, true) << ','
                   << csv_number(run.summary.n_steps, true) << ','
                   << (run.pareto ? "true" : "false") << ','
-                  << csv_string(run.run.result.output_directory) << ','
-                  << csv_string(run.run.result.message) << '\n';
+                  << csv_string(run.result.output_directory) << ','
+                  << csv_string(run.result.message) << '\n';
             }
         });
       }
@@ -93,9 +86,6 @@ namespace Spall
     {
       // Rank 0 speaks for all; the other ranks only say what they run.
       DriverOutput      speak(out);
-      const MPI_Comm    world   = MPI_COMM_WORLD;
-      const bool        root    = speak.root;
-      std::ostream     &talk    = speak.talk;
       const std::string command = "spall study";
 
       const Scene                              base(scene_file, overrides);
@@ -167,7 +157,7 @@ namespace Spall
                                   (std::filesystem::path(parent) / folder /
                                    ("h" + exact_text(h)))
                                     .string()});
-              result.runs.push_back({s, h, {}, {}, {}, {}, false});
+              result.runs.push_back({{}, s, h, {}, {}, {}, false});
             }
           coarsest.push_back(variants.back());
         }
@@ -176,7 +166,7 @@ namespace Spall
       options.command       = command;
       options.resume        = true;
       options.set_by_driver = by_study;
-      talk << command << ": " << base.name() << ": checking the scene";
+      speak.talk << command << ": " << base.name() << ": checking the scene";
       for (std::size_t s = 0; s < result.series.size(); ++s)
         {
           try
@@ -190,25 +180,25 @@ namespace Spall
                                  result.series[s].name + ")");
             }
         }
-      talk << ": valid; " << result.series.size() << " series x "
-           << spacings.size() << " spacings = " << variants.size() << " runs\n";
+      speak.talk << ": valid; " << result.series.size() << " series x "
+                 << spacings.size() << " spacings = " << variants.size()
+                 << " runs\n";
 
-      if (root)
+      if (speak.root)
         std::filesystem::create_directories(parent);
-      MPI_Barrier(world);
+      MPI_Barrier(MPI_COMM_WORLD);
       const std::vector<VariantRun> runs =
         run_variants(scene_file, overrides, variants, options, out);
       for (std::size_t k = 0; k < runs.size(); ++k)
-        result.runs[k].run = runs[k];
-      if (!root)
+        static_cast<VariantRun &>(result.runs[k]) = runs[k];
+      if (!speak.root)
         return result;
 
       for (StudyRun &run : result.runs)
         {
-          run.summary = RunSummary::read(run.run.result.output_directory);
-          if (finished(run.run.result))
-            run.quantity =
-              measure(study.quantity, run.run.result.output_directory);
+          run.summary = RunSummary::read(run.result.output_directory);
+          if (finished(run.result))
+            run.quantity = measure(study.quantity, run.result.output_directory);
         }
       for (unsigned int s = 0; s < result.series.size(); ++s)
         {
@@ -270,7 +260,7 @@ namespace Spall
                     "each series' Richardson extrapolation of its three "
                     "finest finished runs");
       Output::JsonObject all;
-      talk << "\n" << command << ": " << study.quantity << "\n";
+      speak.talk << "\n" << command << ": " << study.quantity << "\n";
       for (const StudySeries &series : result.series)
         {
           Output::JsonObject s;
@@ -313,11 +303,11 @@ namespace Spall
                   .c_str()
               : "not known (fewer than three finished runs, or "
                 "not monotone)");
-          talk << line;
+          speak.talk << line;
         }
       summary.set("series", all);
       summary.write(json);
-      talk << "wrote " << csv << " and " << json << "\n";
+      speak.talk << "wrote " << csv << " and " << json << "\n";
 
       result.plotted =
         run_plot_script(command,
@@ -327,7 +317,7 @@ namespace Spall
                         out,
                         err);
       if (result.plotted)
-        talk << "wrote " << parent << "/study.png\n";
+        speak.talk << "wrote " << parent << "/study.png\n";
       return result;
     }
   } // namespace Study

@@ -64,17 +64,6 @@ namespace Spall
 
 
 
-  bool
-  CompareResult::any_failed() const
-  {
-    for (const ComparedRun &run : runs)
-      if (run.result.status == "failed")
-        return true;
-    return false;
-  }
-
-
-
   namespace
   {
     /** The discretisations compared, in the order they run. */

@@ -84,26 +84,6 @@ namespace Spall
 
 
 
-    bool
-    EnsembleResult::any_failed() const
-    {
-      return std::any_of(runs.begin(), runs.end(), [](const EnsembleRun &r) {
-        return r.run.result.status == "failed";
-      });
-    }
-
-
-
-    bool
-    EnsembleResult::incomplete() const
-    {
-      return std::any_of(runs.begin(), runs.end(), [](const EnsembleRun &r) {
-        return r.run.result.status == "not run";
-      });
-    }
-
-
-
     namespace
     {
       /**
@@ -114,7 +94,7 @@ namespace Spall
       std::optional<double>
       counted_residual(const EnsembleRun &run)
       {
-        if (!finished(run.run.result) || !run.summary.residual_velocity ||
+        if (!finished(run.result) || !run.summary.residual_velocity ||
             !run.summary.perforated)
           return std::nullopt;
         return *run.summary.perforated ? *run.summary.residual_velocity : 0.;
@@ -157,7 +137,7 @@ namespace Spall
               const auto vs   = run.summary.striking_velocity
                                   ? run.summary.striking_velocity
                                   : run.nominal_velocity;
-              const bool done = finished(run.run.result);
+              const bool done = finished(run.result);
               out << ',' << csv_number(done ? vs : std::nullopt) << ','
                   << csv_number(done ? run.summary.residual_velocity
                                      : std::nullopt)
@@ -165,10 +145,10 @@ namespace Spall
                   << (done && run.summary.perforated
                         ? (*run.summary.perforated ? "true" : "false")
                         : "")
-                  << ',' << run.run.result.status << ','
+                  << ',' << run.result.status << ','
                   << csv_number(test_mode || !done ? std::nullopt
                                                    : run.summary.wall_time)
-                  << ',' << csv_string(run.run.result.message) << '\n';
+                  << ',' << csv_string(run.result.message) << '\n';
             }
         });
       }
@@ -203,12 +183,8 @@ namespace Spall
                    std::ostream                   &err)
     {
       // Rank 0 speaks for all; the other ranks only say what they run.
-      DriverOutput       speak(out);
-      const MPI_Comm     world   = MPI_COMM_WORLD;
-      const unsigned int n_ranks = speak.n_ranks;
-      const bool         root    = speak.root;
-      std::ostream      &talk    = speak.talk;
-      const std::string  command = "spall ensemble";
+      DriverOutput      speak(out);
+      const std::string command = "spall ensemble";
 
       const Scene                        base(scene_file, overrides);
       Stochastic::Parameters             stochastic;
@@ -325,7 +301,7 @@ namespace Spall
               variants.push_back({"deterministic run" + at,
                                   common,
                                   (dir / "deterministic").string()});
-              result.runs.push_back({v, std::nullopt, {}, {}, {}});
+              result.runs.push_back({{}, v, std::nullopt, {}, {}});
             }
           for (unsigned int i = 0; i < stochastic.n_samples; ++i)
             {
@@ -337,44 +313,46 @@ namespace Spall
                 {"sample " + std::to_string(i) + at,
                  set,
                  (dir / ("sample-" + std::to_string(i))).string()});
-              result.runs.push_back({v, i, samples[i], {}, {}});
+              result.runs.push_back({{}, v, i, samples[i], {}});
             }
         }
 
-      talk << command << ": " << base.name() << ": checking the scene\n";
+      speak.talk << command << ": " << base.name() << ": checking the scene\n";
       VariantOptions options;
       options.command       = command;
       options.resume        = true;
       options.run_limit     = stochastic.run_limit;
       options.set_by_driver = set_by_driver;
       validate_variant(scene_file, overrides, variants.back(), options);
-      talk << "  valid; " << stochastic.n_samples << " samples ("
-           << (stochastic.sampling == Stochastic::Sampling::latin_hypercube
-                 ? "latin hypercube"
-                 : "monte carlo")
-           << ", seed " << stochastic.seed << ") of";
+      speak.talk << "  valid; " << stochastic.n_samples << " samples ("
+                 << (stochastic.sampling ==
+                         Stochastic::Sampling::latin_hypercube
+                       ? "latin hypercube"
+                       : "monte carlo")
+                 << ", seed " << stochastic.seed << ") of";
       for (const auto &e : stochastic.entries)
-        talk << " " << e.entry << " ~ " << e.distribution.description() << ";";
-      talk << " " << levels.size() << " striking velocit"
-           << (levels.size() == 1 ? "y" : "ies") << ", " << variants.size()
-           << " runs";
-      if (n_ranks > 1)
-        talk << " on " << n_ranks
-             << " MPI ranks, one serial run per rank at a time";
-      talk << "\n";
+        speak.talk << " " << e.entry << " ~ " << e.distribution.description()
+                   << ";";
+      speak.talk << " " << levels.size() << " striking velocit"
+                 << (levels.size() == 1 ? "y" : "ies") << ", "
+                 << variants.size() << " runs";
+      if (speak.n_ranks > 1)
+        speak.talk << " on " << speak.n_ranks
+                   << " MPI ranks, one serial run per rank at a time";
+      speak.talk << "\n";
 
-      if (root)
+      if (speak.root)
         std::filesystem::create_directories(parent);
-      MPI_Barrier(world);
+      MPI_Barrier(MPI_COMM_WORLD);
       const std::vector<VariantRun> runs =
         run_variants(scene_file, overrides, variants, options, out);
       for (std::size_t k = 0; k < runs.size(); ++k)
-        result.runs[k].run = runs[k];
-      if (!root)
+        static_cast<VariantRun &>(result.runs[k]) = runs[k];
+      if (!speak.root)
         return result;
 
       for (EnsembleRun &run : result.runs)
-        run.summary = RunSummary::read(run.run.result.output_directory);
+        run.summary = RunSummary::read(run.result.output_directory);
 
       base.prm.enter_subsection("Output");
       const bool test_mode = base.prm.get_bool("Test mode");
@@ -426,8 +404,8 @@ namespace Spall
                     deterministic = run;
                     continue;
                   }
-                n_failed += run->run.result.status == "failed";
-                n_not_run += run->run.result.status == "not run";
+                n_failed += run->result.status == "failed";
+                n_not_run += run->result.status == "not run";
                 if (const auto r = counted_residual(*run))
                   {
                     vr.push_back(*r);
@@ -459,8 +437,8 @@ namespace Spall
             if (deterministic)
               {
                 Output::JsonObject d;
-                d.set("status", deterministic->run.result.status);
-                d.set("directory", deterministic->run.result.output_directory);
+                d.set("status", deterministic->result.status);
+                d.set("directory", deterministic->result.output_directory);
                 if (const auto r = counted_residual(*deterministic))
                   {
                     d.set("residual_velocity", *r);
@@ -473,10 +451,10 @@ namespace Spall
               }
             else
               level.set_null("deterministic");
-            talk << "\n"
-                 << command << ": "
-                 << (v ? "Vs = " + fixed_text(*v) + " m/s: " : "") << s.n
-                 << " of " << stochastic.n_samples << " samples finished";
+            speak.talk << "\n"
+                       << command << ": "
+                       << (v ? "Vs = " + fixed_text(*v) + " m/s: " : "") << s.n
+                       << " of " << stochastic.n_samples << " samples finished";
             if (s.n > 0)
               {
                 char line[300];
@@ -490,19 +468,19 @@ namespace Spall
                               s.p5,
                               s.p50,
                               s.p95);
-                talk << line;
+                speak.talk << line;
               }
             if (deterministic && counted_residual(*deterministic))
-              talk << "; deterministic run "
-                   << *counted_residual(*deterministic) << " m/s";
-            talk << "\n";
+              speak.talk << "; deterministic run "
+                         << *counted_residual(*deterministic) << " m/s";
+            speak.talk << "\n";
             all.set(v ? "v" + fixed_text(*v) : std::string("scene"), level);
           }
         json.set("velocities", all);
       });
       json.write(json_file);
-      talk << "wrote " << samples_csv << ", " << json_file << " and "
-           << mean_csv << "\n";
+      speak.talk << "wrote " << samples_csv << ", " << json_file << " and "
+                 << mean_csv << "\n";
 
       result.plotted =
         run_plot_script(command,
@@ -513,8 +491,8 @@ namespace Spall
                         out,
                         err);
       if (result.plotted)
-        talk << "wrote " << parent << "/ensemble-band.png and " << parent
-             << "/running-mean.png\n";
+        speak.talk << "wrote " << parent << "/ensemble-band.png and " << parent
+                   << "/running-mean.png\n";
       return result;
     }
   } // namespace Study

@@ -199,17 +199,6 @@ namespace Spall
 
 
 
-    bool
-    SweepResult::any_failed() const
-    {
-      for (const SweepRun &run : runs)
-        if (run.result.status == "failed")
-          return true;
-      return false;
-    }
-
-
-
     namespace
     {
       /** The figures of a run's summary.json, if it wrote one. */
@@ -384,11 +373,7 @@ namespace Spall
                 std::ostream                   &err)
     {
       // Rank 0 speaks for all; the other ranks only say what they run.
-      DriverOutput       speak(out);
-      const MPI_Comm     world   = MPI_COMM_WORLD;
-      const unsigned int n_ranks = speak.n_ranks;
-      const bool         root    = speak.root;
-      std::ostream      &talk    = speak.talk;
+      DriverOutput speak(out);
 
       const Scene                              base(scene_file, overrides);
       const std::map<std::string, std::string> set_by_driver = {
@@ -459,28 +444,28 @@ namespace Spall
                               run.result.output_directory});
           result.runs.push_back(run);
         }
-      talk << "spall sweep: " << base.name() << ": checking the scene\n";
+      speak.talk << "spall sweep: " << base.name() << ": checking the scene\n";
       VariantOptions options;
       options.command       = "spall sweep";
       options.set_by_driver = set_by_driver;
       validate_variant(scene_file, overrides, variants[0], options);
-      talk << "  valid; " << velocities.size() << " striking velocit"
-           << (velocities.size() == 1 ? "y" : "ies");
-      if (n_ranks > 1)
-        talk << " on " << n_ranks
-             << " MPI ranks, one serial run per rank at a time";
-      talk << "\n";
+      speak.talk << "  valid; " << velocities.size() << " striking velocit"
+                 << (velocities.size() == 1 ? "y" : "ies");
+      if (speak.n_ranks > 1)
+        speak.talk << " on " << speak.n_ranks
+                   << " MPI ranks, one serial run per rank at a time";
+      speak.talk << "\n";
 
       result.output_directory = parent;
-      if (root)
+      if (speak.root)
         std::filesystem::create_directories(parent);
-      MPI_Barrier(world);
+      MPI_Barrier(MPI_COMM_WORLD);
 
       const std::vector<VariantRun> runs =
         run_variants(scene_file, overrides, variants, options, out);
       for (std::size_t i = 0; i < runs.size(); ++i)
         result.runs[i].result = runs[i].result;
-      if (!root)
+      if (!speak.root)
         return result;
 
       std::vector<BallisticPoint> points;

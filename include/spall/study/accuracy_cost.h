@@ -14,7 +14,7 @@ namespace Spall
   namespace Study
   {
     /** One run of an accuracy-cost study. */
-    struct StudyRun
+    struct StudyRun : VariantRun
     {
       /** The index of its series in AccuracyCostResult::series. */
       unsigned int series = 0;
@@ -46,16 +46,9 @@ namespace Spall
     };
 
     /** What a study ran and found. */
-    struct AccuracyCostResult
+    struct AccuracyCostResult : DriverResult<StudyRun>
     {
-      std::string              output_directory;
       std::vector<StudySeries> series;
-      std::vector<StudyRun>    runs;
-      /** Whether study.png was written (false: no matplotlib). */
-      bool plotted = false;
-
-      /** Whether any run has status "failed". */
-      bool any_failed() const;
     };
 
     /**

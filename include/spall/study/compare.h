@@ -2,6 +2,7 @@
 #define spall_study_compare_h
 
 #include <spall/run/run.h>
+#include <spall/study/variant_runs.h>
 
 #include <iosfwd>
 #include <string>
@@ -46,18 +47,10 @@ namespace Spall
   };
 
   /** What a comparison ran and wrote. */
-  struct CompareResult
-  {
-    /** The parent directory: the scene's Output directory. */
-    std::string output_directory;
-    /** In the order run: coupled, efg, fe. */
-    std::vector<ComparedRun> runs;
-    /** Whether compare.png was written (false: no matplotlib). */
-    bool plotted = false;
-
-    /** Whether any run has status "failed". */
-    bool any_failed() const;
-  };
+  /** What a comparison ran and wrote; the runs in the order run: coupled,
+   * efg, fe. */
+  struct CompareResult : Study::DriverResult<ComparedRun>
+  {};
 
   /**
    * `spall compare`: run the scene @p scene_file with the overrides

@@ -48,7 +48,7 @@ namespace Spall
     double student_t_975(const unsigned int nu);
 
     /** One run of an ensemble. */
-    struct EnsembleRun
+    struct EnsembleRun : VariantRun
     {
       /** The velocity of the Sweep it belongs to; none without a sweep. */
       std::optional<double> nominal_velocity;
@@ -56,25 +56,19 @@ namespace Spall
       std::optional<unsigned int> sample;
       /** The sampled values, one per Stochastic/Parameters entry. */
       std::vector<double> values;
-      /** How it ended, as run_variants() said. */
-      VariantRun run;
       /** Its summary.json. */
       RunSummary summary;
     };
 
     /** What an ensemble ran and found. */
-    struct EnsembleResult
+    struct EnsembleResult : DriverResult<EnsembleRun>
     {
-      std::string output_directory;
-      /** Per velocity: the deterministic run (if any), then the samples. */
-      std::vector<EnsembleRun> runs;
-      /** Whether the plots were written (false: no matplotlib). */
-      bool plotted = false;
-
-      /** Whether any run has status "failed". */
-      bool any_failed() const;
       /** Whether a run was left for a later invocation (Run limit). */
-      bool incomplete() const;
+      bool
+      incomplete() const
+      {
+        return any_with_status("not run");
+      }
     };
 
     /**

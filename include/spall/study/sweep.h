@@ -3,6 +3,7 @@
 
 #include <spall/run/run.h>
 #include <spall/study/ballistic_fit.h>
+#include <spall/study/variant_runs.h>
 
 #include <iosfwd>
 #include <optional>
@@ -64,27 +65,14 @@ namespace Spall
     };
 
     /** What a sweep ran and found. */
-    struct SweepResult
+    struct SweepResult : DriverResult<SweepRun>
     {
-      /** The parent directory: the scene's Output directory. */
-      std::string output_directory;
-      /**
-       * In the order of Sweep/Striking velocities. On rank 0 all of them;
-       * on the other ranks of an MPI sweep only the results of their own
-       * runs are known (the others have status "").
-       */
-      std::vector<SweepRun> runs;
       /** The fit of the finished runs; none with fewer than two perforating. */
       std::optional<RechtIpsonFit> fit;
       /** The bracket of the finished runs. */
       BallisticBracket bracket;
       /** The ballistic limit reported in sweep.json. */
       BallisticLimit limit;
-      /** Whether sweep.png was written (false: no matplotlib). */
-      bool plotted = false;
-
-      /** Whether any run has status "failed". */
-      bool any_failed() const;
     };
 
     /**

@@ -5,6 +5,7 @@
 
 #include <spall/run/run.h>
 
+#include <algorithm>
 #include <iosfwd>
 #include <map>
 #include <optional>
@@ -118,6 +119,40 @@ namespace Spall
       RunResult result;
       /** It was finished by an earlier invocation and not recomputed. */
       bool reused = false;
+    };
+
+    /**
+     * What a driver ran and wrote. Run has a RunResult `result`.
+     */
+    template <typename Run>
+    struct DriverResult
+    {
+      /** The parent directory: the scene's Output directory. */
+      std::string output_directory;
+      /**
+       * In the driver's order. On rank 0 all of them; on the other ranks of
+       * a driver whose runs are spread only their own are known (the
+       * others have status "").
+       */
+      std::vector<Run> runs;
+      /** Whether the plots were written (false: no matplotlib). */
+      bool plotted = false;
+
+      /** Whether any run has status @p status ("failed", "not run"). */
+      bool
+      any_with_status(const std::string &status) const
+      {
+        return std::any_of(runs.begin(), runs.end(), [&](const Run &run) {
+          return run.result.status == status;
+        });
+      }
+
+      /** Whether any run has status "failed". */
+      bool
+      any_failed() const
+      {
+        return any_with_status("failed");
+      }
     };
 
     /**
