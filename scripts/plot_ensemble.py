@@ -35,7 +35,7 @@ def main():
         summary = json.load(f)
     samples = read_rows(os.path.join(args.directory, "samples.csv"))
     means = read_rows(os.path.join(args.directory, "running_mean.csv"))
-    title = "spall ensemble: %s, %d samples (%s)" % (
+    title = "spall ensemble: %s\n%d samples (%s)" % (
         os.path.basename(summary.get("scene", "")), summary["n_samples"],
         summary["sampling"])
 

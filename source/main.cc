@@ -1,6 +1,7 @@
 // The spall command line: parse the arguments, read the scene, run it.
 // Everything else lives in libspall.
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <spall/base/input_error.h>
@@ -312,14 +313,21 @@ with 0 and says so; run it again to go on.
 
   /**
    * The limit of --threads on TBB's threads while it lives; none for
-   * @p threads = 0.
+   * @p threads = 0. deal.II is given the same limit: by default it takes
+   * the cores of the node shared among the MPI ranks there, and its
+   * matrix-free loops partition the cells by that count, so that the last
+   * digits of a run (and, through fracture, its results) would depend on
+   * how many ranks share the node, not on --threads alone.
    */
   std::unique_ptr<tbb::global_control>
   limit_threads(const int threads)
   {
     if (threads > 0)
-      return std::make_unique<tbb::global_control>(
-        tbb::global_control::max_allowed_parallelism, threads);
+      {
+        dealii::MultithreadInfo::set_thread_limit(threads);
+        return std::make_unique<tbb::global_control>(
+          tbb::global_control::max_allowed_parallelism, threads);
+      }
     return nullptr;
   }
 

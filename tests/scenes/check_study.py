@@ -41,6 +41,10 @@ def main():
     if analytic is not None and summary.get("analytic_value") != analytic:
         fail("study.json analytic_value %s, expected %s"
              % (summary.get("analytic_value"), analytic))
+    for r in rows:
+        if not r[quantity].strip() and (r["error"].strip() or r["pareto"] == "true"):
+            fail("%s: no quantity, but an error '%s' or a place on the front"
+                 % (r["directory"], r["error"]))
     points = []
     for name, series in summary["series"].items():
         runs = [r for r in rows if r["series"] == name]

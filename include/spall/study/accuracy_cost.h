@@ -19,8 +19,8 @@ namespace Spall
       /** The index of its series in AccuracyCostResult::series. */
       unsigned int series = 0;
       /** The value of Study/Resolution entry. Units: m. */
-      double     spacing = 0;
-      VariantRun run;
+      double spacing = 0;
+      /** Its summary.json. */
       RunSummary summary;
       /** The quantity of interest, if the run finished and has it. */
       std::optional<double> quantity;
