@@ -38,6 +38,8 @@ spall_cli_test(help
   --stdout [=[^  spall material-point \[--set "Sub/Entry=value"\] FILE\.prm$]=]
   --stdout [=[^  spall compare \[--set "Sub/Entry=value"\] \[--threads N\] SCENE\.prm$]=]
   --stdout [=[^  spall sweep \[--set "Sub/Entry=value"\] \[--threads N\] SCENE\.prm$]=]
+  --stdout [=[^  spall ensemble \[--set "Sub/Entry=value"\] \[--threads N\] SCENE\.prm$]=]
+  --stdout [=[^  spall study \[--set "Sub/Entry=value"\] \[--threads N\] SCENE\.prm$]=]
   -- ${BIN} --help)
 spall_cli_test(print_parameters
   --stdout [=[^ *set Dilation += 1\.6$]=]
