@@ -5,7 +5,6 @@
 #include <spall/efg/subdomain.h>
 
 #include <tbb/blocked_range.h>
-#include <tbb/info.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -77,6 +76,17 @@ namespace Spall
                           "the patch test on planar faces; 2 is needed for "
                           "curved (bilinear) faces.");
         prm.declare_entry(
+          "Force blocks",
+          "2",
+          dealii::Patterns::Integer(1, 1024),
+          "Number of blocks into which the particles' force loop is split, "
+          "each summed into its own buffer and the buffers added in a fixed "
+          "order: the threads share the blocks, so the result depends on "
+          "this number but not on the number of threads or on the cores the "
+          "process may use. More blocks than threads waste memory (one "
+          "force buffer per block); fewer leave threads idle. Set it to the "
+          "number of cores on a larger machine.");
+        prm.declare_entry(
           "Re-basing",
           "false",
           dealii::Patterns::Bool(),
@@ -117,6 +127,7 @@ namespace Spall
                                               : Stabilization::pair_penalty);
         stabilization_coefficient = prm.get_double("Stabilization coefficient");
         face_quadrature_points    = prm.get_integer("Face quadrature points");
+        force_blocks              = prm.get_integer("Force blocks");
         rebasing                  = prm.get_bool("Re-basing");
         rebasing_strain           = prm.get_double("Re-basing strain");
         if (rebasing && stabilization == Stabilization::pair_penalty)
@@ -603,10 +614,13 @@ namespace Spall
     void
     Subdomain<dim>::partition_into_blocks()
     {
-      // Thread blocks: contiguous ranges with their own force buffers.
-      const unsigned int n        = cloud.n_particles();
-      const unsigned int n_blocks = std::max(
-        1u, std::min<unsigned int>(tbb::info::default_concurrency(), n / 64));
+      // Thread blocks: contiguous ranges with their own force buffers, as
+      // many as EFG/Force blocks says whatever the machine, so that the
+      // sums (and a fracture run's chaotic amplification of their
+      // round-off) do not depend on the cores the process may use.
+      const unsigned int n = cloud.n_particles();
+      const unsigned int n_blocks =
+        std::max(1u, std::min<unsigned int>(parameters.force_blocks, n / 64));
       block_start.resize(n_blocks + 1);
       for (unsigned int b = 0; b <= n_blocks; ++b)
         block_start[b] =

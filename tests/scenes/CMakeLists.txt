@@ -1072,3 +1072,20 @@ spall_cli_test(study_set_resolution
   --stderr [=[^spall: error: --set 'Geometry/Particle spacing=0\.01': spall study sets it in every run \(subsection Study\). drop this --set$]=]
   --no-output wave-bar-efg-2d
   -- ${BIN} study --set "Study/Spacings=0.02, 0.01, 0.005" --set "Geometry/Particle spacing=0.01" wave-bar-efg-2d.prm)
+
+# EFG/Force blocks: a fracture run of pure EFG (the 48 MPa axisymmetric
+# scene at 1 cm, 1058 m/s, about 2 s) gives the same residual velocity to
+# the last digit on both cores, on one core (taskset) and with one thread:
+# the force sums do not follow the machine (a fracture run amplifies their
+# round-off to about 1 % of Vr).
+add_test(NAME cli/efg_result_independent_of_cores
+  COMMAND sh -c "set -e
+    run() { d=$1; shift; \"$@\" ${CMAKE_SOURCE_DIR}/parameter_files/hanchak-48MPa-axisymmetric-efg.prm --set 'Geometry/Mesh/Mesh size=0.01' --set 'Projectile/Striking velocity=1058' --set 'Output/Write particles=false' --set \"Output/Output directory=$d\" > $d.log 2>&1; grep '\"residual_velocity\"' $d/summary.json; }
+    a=$(run cores2 ${BIN})
+    b=$(run core1 taskset -c 0 ${BIN})
+    c=$(run thread1 ${BIN} --threads 1)
+    echo \"$a | $b | $c\"
+    test -n \"$a\" && test \"$a\" = \"$b\" && test \"$a\" = \"$c\"")
+set_tests_properties(cli/efg_result_independent_of_cores PROPERTIES
+  LABELS cli TIMEOUT 300
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

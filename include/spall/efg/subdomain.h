@@ -55,6 +55,8 @@ namespace Spall
       Stabilization stabilization             = Stabilization::none;
       double        stabilization_coefficient = 0.002;
       unsigned int  face_quadrature_points    = 1;
+      /** Blocks of the force loop (fixed, for machine-independent sums). */
+      unsigned int force_blocks = 2;
       /** Re-base the shape functions on large deformation. */
       bool rebasing = false;
       /** Relative principal Green strain that triggers a re-basing. */
