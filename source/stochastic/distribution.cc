@@ -1,3 +1,5 @@
+#include <deal.II/base/utilities.h>
+
 #include <spall/base/input_error.h>
 #include <spall/stochastic/distribution.h>
 
@@ -72,16 +74,6 @@ namespace Spall
 
     namespace
     {
-      std::string
-      trim(const std::string &s)
-      {
-        const auto b = s.find_first_not_of(" \t\r\n");
-        if (b == std::string::npos)
-          return "";
-        return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
-      }
-
-
 
       /** The arguments between the outer parentheses, split at depth 0. */
       std::vector<std::string>
@@ -98,7 +90,7 @@ namespace Spall
               parts.back() += c;
           }
         for (std::string &p : parts)
-          p = trim(p);
+          p = dealii::Utilities::trim(p);
         return parts;
       }
 
@@ -132,7 +124,7 @@ namespace Spall
     Distribution
     Distribution::parse(const std::string &given)
     {
-      const std::string text  = trim(given);
+      const std::string text  = dealii::Utilities::trim(given);
       const auto        open  = text.find('(');
       const std::string known = "normal(mean, sd), lognormal(median, cov), "
                                 "uniform(a, b), weibull(scale, shape), "
@@ -141,7 +133,7 @@ namespace Spall
         throw InputError("",
                          "'" + text + "' is not a distribution; write one of " +
                            known);
-      std::string name = trim(text.substr(0, open));
+      std::string name = dealii::Utilities::trim(text.substr(0, open));
       std::transform(name.begin(),
                      name.end(),
                      name.begin(),
