@@ -22,7 +22,7 @@ import argparse, csv, json, math, os, subprocess, sys, time
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(HERE)
 # What measures the machine, not the physics.
-MACHINE_KEYS = {'wall_time', 'timers', 'cpu_timers', 'peak_memory_bytes',
+MACHINE_KEYS = {'wall_time', 'loop_wall_time', 'timers', 'cpu_timers', 'peak_memory_bytes',
                 'peak_memory_scope', 'n_threads', 'scene'}
 
 

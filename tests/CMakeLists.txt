@@ -48,6 +48,9 @@ add_test(NAME benchmarks/scene_summaries
           $<TARGET_FILE:spall-bin> ${CMAKE_SOURCE_DIR})
 set_tests_properties(benchmarks/scene_summaries PROPERTIES TIMEOUT 300)
 
+# The stability suite: random scenes and hard cases (label "stability").
+add_subdirectory(stability)
+
 # Scene tests driven through the command line (bad input and the like).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/CMakeLists.txt)
   add_subdirectory(scenes)

@@ -4,6 +4,7 @@
 #include <spall/base/number_list.h>
 #include <spall/contact/projectile.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -11,6 +12,28 @@ namespace Spall
 {
   namespace Contact
   {
+    double
+    ProjectileParameters::stable_damping(const double step_ratio) const
+    {
+      const double r = step_ratio;
+      return std::max(0.0,
+                      (4 - 4 * r * r - penalty_factor) /
+                        (4 * std::sqrt(penalty_factor)));
+    }
+
+
+
+    double
+    ProjectileParameters::stable_step_ratio() const
+    {
+      return std::sqrt(std::max(
+        0.0,
+        (4 - penalty_factor - 4 * contact_damping * std::sqrt(penalty_factor)) /
+          4));
+    }
+
+
+
     void
     ProjectileParameters::declare_parameters(dealii::ParameterHandler &prm)
     {

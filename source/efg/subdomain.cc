@@ -1084,13 +1084,24 @@ namespace Spall
 
     template <int dim>
     double
-    Subdomain<dim>::max_wave_speed() const
+    Subdomain<dim>::max_wave_speed(dealii::Point<dim> *where) const
     {
-      double c = 0;
+      double       c       = 0;
+      unsigned int fastest = 0;
       for (unsigned int i = 0; i < n_particles(); ++i)
-        c = std::max(
-          c,
-          material.wave_speed(F[i], state.data() + std::size_t(i) * n_state));
+        if (!is_released(i))
+          {
+            const double c_i =
+              material.wave_speed(F[i],
+                                  state.data() + std::size_t(i) * n_state);
+            if (c_i > c)
+              {
+                c       = c_i;
+                fastest = i;
+              }
+          }
+      if (where != nullptr && n_particles() > 0)
+        *where = cloud.position[fastest];
       return c;
     }
 

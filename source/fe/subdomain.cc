@@ -537,16 +537,27 @@ namespace Spall
 
     template <int dim>
     double
-    Subdomain<dim>::max_wave_speed() const
+    Subdomain<dim>::max_wave_speed(Point<dim> *where) const
     {
-      double             c = 0;
-      const unsigned int L = impl->n_lanes;
+      double             c       = 0;
+      std::size_t        fastest = 0;
+      const unsigned int L       = impl->n_lanes;
       for (std::size_t p = 0; p < impl->F.size(); ++p)
         if (impl->cell_of_lane[(p / (impl->n_q * L)) * L + p % L] >= 0)
-          c = std::max(c,
-                       impl->material.wave_speed(impl->F[p],
-                                                 impl->state.data() +
-                                                   p * impl->n_state));
+          {
+            const double c_p =
+              impl->material.wave_speed(impl->F[p],
+                                        impl->state.data() + p * impl->n_state);
+            if (c_p > c)
+              {
+                c       = c_p;
+                fastest = p;
+              }
+          }
+      if (where != nullptr && c > 0)
+        *where = impl->matrix_free
+                   .get_cell_iterator(fastest / (impl->n_q * L), fastest % L)
+                   ->center();
       return Utilities::MPI::max(c, impl->communicator);
     }
 

@@ -554,6 +554,41 @@ namespace Spall
             largest_spacing = std::max(largest_spacing, spacing[i]);
           }
       }
+    // The projectile must start outside the body: a point inside it at t
+    // = 0 takes a penalty impulse k d in the first step that throws it out
+    // at an unphysical speed (with obliquity or yaw the nose tip is not
+    // the foremost point, so a tip just outside the face is not enough).
+    {
+      const dealii::Point<dim> tip   = projectile.initial_tip();
+      double                   depth = 0;
+      dealii::Point<dim>       deepest;
+      for (unsigned int p = 0; p < points.size(); ++p)
+        {
+          dealii::Tensor<1, dim> n;
+          const double           d =
+            projectile.signed_distance(points.position[p], tip, n);
+          if (-d > depth)
+            {
+              depth   = -d;
+              deepest = points.position[p];
+            }
+        }
+      if (depth > 1e-9 * projectile.shape().diameter())
+        {
+          std::ostringstream message;
+          message << "the projectile overlaps the body at the start: the "
+                     "target point at "
+                  << point_string(deepest) << " lies " << std::setprecision(4)
+                  << depth
+                  << " m inside it (the surface points are the particles, "
+                     "their cells' boundary face centres and the FE "
+                     "boundary vertices). Move the nose back along the "
+                     "flight direction by more than that; with obliquity "
+                     "or yaw the nose tip is not the projectile's foremost "
+                     "point";
+          throw InputError("Projectile/Nose position", message.str());
+        }
+    }
     // A particle's physical displacement differs from its own parameter
     // by less than the variation of u over its support.
     const double margin = 2 * parameters.efg.dilation * largest_spacing;
@@ -999,13 +1034,23 @@ namespace Spall
 
   template <int dim>
   double
-  Model<dim>::max_wave_speed() const
+  Model<dim>::max_wave_speed(dealii::Point<dim> *where) const
   {
-    double c = 0;
+    double             c = 0;
+    dealii::Point<dim> fe_where, efg_where;
     if (fe_domain)
-      c = fe_domain->max_wave_speed();
+      c = fe_domain->max_wave_speed(&fe_where);
     if (particle_domain)
-      c = std::max(c, particle_domain->max_wave_speed());
+      {
+        const double c_efg = particle_domain->max_wave_speed(&efg_where);
+        if (c_efg > c || !fe_domain)
+          {
+            c        = c_efg;
+            fe_where = efg_where;
+          }
+      }
+    if (where != nullptr)
+      *where = fe_where;
     return c;
   }
 

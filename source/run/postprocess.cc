@@ -296,6 +296,9 @@ namespace Spall
     summary.set("simulated_time", clock.t);
     summary.set("time_step", clock.dt);
     summary.set("stable_time_step", integrator->stable_time_step);
+    // The guards' quantities: the fastest node of the run and the limit.
+    summary.set("max_speed", integrator->max_speed());
+    summary.set("speed_limit", integrator->speed_limit());
     summary.set("kinetic_energy", e.kinetic);
     const auto  *contact        = model->projectile_contact();
     const double contact_energy = contact ? contact->absorbed_energy() : 0.0;
@@ -362,6 +365,7 @@ namespace Spall
                 static_cast<unsigned int>(tbb::global_control::active_value(
                   tbb::global_control::max_allowed_parallelism)));
     summary.set("wall_time", wall_time);
+    summary.set("loop_wall_time", loop_time);
     summary.set("peak_memory_bytes",
                 dealii::Utilities::MPI::sum(Memory::peak_resident_set_bytes(),
                                             communicator));

@@ -171,6 +171,38 @@ namespace Spall
 
   template <int dim>
   void
+  Simulation<dim>::check_contact_damping()
+  {
+    if (!model_parameters.contact)
+      return;
+    const auto  &projectile = model_parameters.projectile;
+    const double ratio = integrator->clock().dt / integrator->stable_time_step;
+    const double bound = projectile.stable_damping(ratio);
+    if (!(projectile.contact_damping > bound))
+      return;
+    std::ostringstream message;
+    message << std::setprecision(3) << projectile.contact_damping
+            << " (a fraction of critical) may make the contact unstable at "
+            << ratio << " of the stable step with Projectile/Penalty factor = "
+            << projectile.penalty_factor
+            << ": a node that carries a whole contact point (an FE vertex) "
+               "is stable only for (omega_max dt)^2 + factor + 4 zeta "
+               "sqrt(factor) < 4, i.e. a damping of at most "
+            << bound << " at this step";
+    const double safe = projectile.stable_step_ratio();
+    if (safe > 0)
+      message << ", or this damping at a step of at most " << safe
+              << " of the stable one (Time/Safety factor)";
+    message << ". Particles share a point's mass with their neighbours and "
+               "often stay stable beyond it; the guards stop a run that is "
+               "not";
+    warn({InputError("Projectile/Contact damping", message.str())});
+  }
+
+
+
+  template <int dim>
+  void
   Simulation<dim>::setup()
   {
     parse_parameters();
@@ -189,6 +221,7 @@ namespace Spall
       *model, time_parameters, effects.gravity ? &gravity : nullptr, timer);
     integrator->choose_time_step();
     report_time_step();
+    check_contact_damping();
   }
 
 
@@ -285,9 +318,9 @@ namespace Spall
         write_output(clock.t);
       }
 
-    const double loop_time = std::chrono::duration<double>(
-                               std::chrono::steady_clock::now() - loop_start)
-                               .count();
+    loop_time = std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                              loop_start)
+                  .count();
     const double wall_time = elapsed();
     write_summary(status, message, wall_time);
     if (!output_parameters.test_mode)

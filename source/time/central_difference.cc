@@ -1,9 +1,14 @@
+#include <deal.II/base/mpi.h>
+
 #include <spall/base/deterministic_sum.h>
 #include <spall/base/input_error.h>
+#include <spall/base/point_string.h>
 #include <spall/time/central_difference.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+
+#include <algorithm>
 
 #include <cmath>
 #include <sstream>
@@ -118,6 +123,14 @@ namespace Spall
       energy.initial_energy = energy.kinetic;
       dt_0                  = time.dt;
       wave_speed_0          = model.max_wave_speed();
+      double fastest        = 0;
+      for (unsigned int i = 0; i < n; ++i)
+        fastest = std::max(fastest, v[i].norm());
+      fastest = dealii::Utilities::MPI::max(fastest, model.get_communicator());
+      speed_limit_ =
+        parameters.speed_limit >= 0
+          ? parameters.speed_limit
+          : Parameters::automatic_speed_limit(fastest, wave_speed_0);
     }
 
 
@@ -134,9 +147,24 @@ namespace Spall
       if (time.step > 0 && time.step % 10 == 0 &&
           parameters.fixed_time_step == 0)
         {
-          const double c_now = model.max_wave_speed();
+          dealii::Point<dim> where;
+          const double       c_now = model.max_wave_speed(&where);
           if (c_now > wave_speed_0)
             time.dt = std::min(time.dt, dt_0 * wave_speed_0 / c_now);
+          const double fraction = parameters.min_time_step_fraction;
+          if (fraction > 0 && time.dt < fraction * dt_0 && collapse.empty())
+            {
+              std::ostringstream s;
+              s << "time step collapsed: the step fell to " << time.dt
+                << " s, below Time/Minimum time step fraction = " << fraction
+                << " of the step at the start, " << dt_0 << " s, at time "
+                << time.t << " s (step " << time.step
+                << "): the largest P-wave speed is " << c_now << " m/s at "
+                << point_string(where) << " (" << wave_speed_0
+                << " m/s at the start): the material there has stiffened "
+                   "(crushed, compacted) beyond what the run can follow";
+              collapse = s.str();
+            }
         }
       h                  = time.next_step();
       const double h_avg = 0.5 * (time.h_prev + h);

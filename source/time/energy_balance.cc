@@ -44,6 +44,18 @@ namespace Spall
             return 0.5 * m[i] * (vm + w * (v[i] - vm)).norm_square();
           },
           communicator);
+        // The speed guard's pass over the velocities v^{n+1/2}.
+        double fastest_square = 0;
+        for (unsigned int i = 0; i < n; ++i)
+          if (v[i].norm_square() > fastest_square)
+            {
+              fastest_square = v[i].norm_square();
+              fastest_node   = i;
+            }
+        max_speed_now =
+          dealii::Utilities::MPI::max(std::sqrt(fastest_square), communicator);
+        fastest_here  = n > 0 && std::sqrt(fastest_square) == max_speed_now;
+        max_speed_run = std::max(max_speed_run, max_speed_now);
         // The reaction and damping forces of t^{n-1} over du^{n-1/2}
         // belong to t^n.
         energy.external_work += pending_reaction_work;
@@ -165,6 +177,24 @@ namespace Spall
           s << std::setprecision(4) << t;
           return "non-finite energy at time " + s.str() + " s";
         }
+      if (speed_limit_ > 0 && max_speed_now > speed_limit_)
+        {
+          std::ostringstream s;
+          s << "a node moves at " << max_speed_now
+            << " m/s, faster than Time/Speed limit = " << speed_limit_ << " m/s"
+            << (parameters.speed_limit < 0
+                  ? " (automatic: 3 times the fastest node at the start or the "
+                    "P-wave speed, whichever is larger)"
+                  : "")
+            << ", at time " << t << " s (step " << step << "): "
+            << (fastest_here ? model.describe_node(fastest_node)
+                             : std::string("on another rank"))
+            << ". The model is unstable or the material leaves at an "
+               "unphysical speed";
+          return s.str();
+        }
+      if (!collapse.empty())
+        return collapse;
       const double bound = parameters.energy_error_bound;
       if (bound > 0 && energy.error > bound && step > 10)
         {

@@ -9,6 +9,40 @@ namespace Spall
 {
   namespace Time
   {
+    namespace
+    {
+      /**
+       * The value of an entry that is a non-negative number or empty
+       * (then @p if_empty); anything else is refused as @p entry with
+       * "'text' " + @p refusal.
+       */
+      double
+      optional_non_negative(const std::string &text,
+                            const std::string &entry,
+                            const double       if_empty,
+                            const std::string &refusal)
+      {
+        if (text.empty())
+          return if_empty;
+        std::size_t used  = 0;
+        double      value = 0;
+        try
+          {
+            value = std::stod(text, &used);
+          }
+        catch (...)
+          {
+            used = 0;
+          }
+        if (used == 0 || used != text.size() || !std::isfinite(value) ||
+            value < 0)
+          throw InputError(entry, "'" + text + "' " + refusal);
+        return value;
+      }
+    } // namespace
+
+
+
     void
     Parameters::declare_parameters(dealii::ParameterHandler &prm)
     {
@@ -47,6 +81,28 @@ namespace Spall
                           "this fraction after the first 10 steps (W_int "
                           "includes the stabilisation energy). 0 disables "
                           "the guard. Dimensionless.");
+        prm.declare_entry(
+          "Minimum time step fraction",
+          "0.01",
+          dealii::Patterns::Double(0, 1),
+          "The run stops (status 'failed') when the automatic step, which "
+          "shrinks as the largest wave speed grows, has fallen below this "
+          "fraction of the step at the start: the time step has collapsed "
+          "(material stiffening without bound, e.g. crushed to a fraction "
+          "of its volume), and the run would crawl on. The message names "
+          "the time, the step, the wave speed and where it is largest. 0 "
+          "disables the guard. Dimensionless.");
+        prm.declare_entry(
+          "Speed limit",
+          "",
+          dealii::Patterns::Anything(),
+          "The run stops (status 'failed') when a node (particle, FE "
+          "vertex, projectile) moves faster than this: material leaving at "
+          "an unphysical speed, the sign of an instability. Empty: "
+          "automatic, the larger of 3 times the fastest node at the start "
+          "(the striking velocity, the initial velocity) and the P-wave "
+          "speed of the undeformed material (a material velocity above it "
+          "needs a strain beyond 1). 0 disables the guard. Units: m/s.");
         prm.declare_entry("Mass damping",
                           "0",
                           dealii::Patterns::Double(0),
@@ -73,31 +129,23 @@ namespace Spall
         end_time = prm.get_double("End time");
         if (!(end_time > 0))
           throw InputError("Time/End time", "the end time must be positive");
-        const std::string dt = prm.get("Time step");
-        fixed_time_step      = 0;
-        if (!dt.empty())
-          {
-            std::size_t used = 0;
-            try
-              {
-                fixed_time_step = std::stod(dt, &used);
-              }
-            catch (...)
-              {
-                used = 0;
-              }
-            if (used == 0 || used != dt.size() ||
-                !std::isfinite(fixed_time_step) || fixed_time_step < 0)
-              throw InputError("Time/Time step",
-                               "'" + dt +
-                                 "' is not a time step: give a non-negative "
-                                 "number of seconds, or leave it empty for "
-                                 "the automatic step");
-          }
-        safety_factor         = prm.get_double("Safety factor");
-        max_steps             = prm.get_integer("Maximum number of steps");
-        energy_error_bound    = prm.get_double("Energy error bound");
-        mass_damping          = prm.get_double("Mass damping");
+        fixed_time_step = optional_non_negative(
+          prm.get("Time step"),
+          "Time/Time step",
+          0,
+          "is not a time step: give a non-negative number of seconds, or "
+          "leave it empty for the automatic step");
+        safety_factor          = prm.get_double("Safety factor");
+        max_steps              = prm.get_integer("Maximum number of steps");
+        energy_error_bound     = prm.get_double("Energy error bound");
+        mass_damping           = prm.get_double("Mass damping");
+        min_time_step_fraction = prm.get_double("Minimum time step fraction");
+        speed_limit            = optional_non_negative(
+          prm.get("Speed limit"),
+          "Time/Speed limit",
+          -1,
+          "is not a speed: give a non-negative number of m/s (0 disables "
+                     "the guard), or leave it empty for the automatic limit");
         eigenvalue_iterations = prm.get_integer("Eigenvalue iterations");
       }
       prm.leave_subsection();

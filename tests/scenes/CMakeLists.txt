@@ -485,12 +485,47 @@ spall_cli_test(unstable_run_stops
   --copy ${SPALL}/good/small_box.prm
   --exit 2
   --stderr [=[^spall: the run failed: ]=]
-  --stderr [=[(at time [0-9.e+-]+ s .step [0-9]+.: material update failed at particle [0-9]+ .reference position|energy balance error [0-9.e+-]+ exceeds|non-finite)]=]
+  --stderr [=[(at time [0-9.e+-]+ s .step [0-9]+.: material update failed at particle [0-9]+ .reference position|energy balance error [0-9.e+-]+ exceeds|non-finite|faster than Time/Speed limit = [0-9.e+-]+ m/s .automatic)]=]
   --file-matches small-box-output/summary.json [=["status": "failed"]=]
   --file small-box-output/statistics.csv
   -- ${BIN} small_box.prm --set "Time/Safety factor=1"
      --set "Time/Eigenvalue iterations=1" --set "Time/End time=1e-3"
      --set "Initial conditions/Velocity expression=sin(100*x)*sin(77*y)$<SEMICOLON> 0$<SEMICOLON> 0")
+
+# The speed guard (issue 12): the box moves rigidly at 0.1 m/s, so a limit
+# of 0.05 m/s stops it at the first level, naming the node, the time and the
+# limit; the automatic limit is the P-wave speed here (3 x 0.1 m/s is less),
+# and summary.json records it with the fastest speed of the run.
+spall_cli_test(speed_limit_stops
+  --copy ${SPALL}/good/small_box.prm
+  --exit 2
+  --stderr [=[^spall: the run failed: a node moves at 0\.1 m/s, faster than Time/Speed limit = 0\.05 m/s, at time 0 s \(step 0\): particle [0-9]+ \(reference position \([0-9.e+-]+, [0-9.e+-]+, [0-9.e+-]+\)\)\. The model is unstable or the material leaves at an unphysical speed$]=]
+  --file-matches small-box-output/summary.json [=["status": "failed"]=]
+  --file-matches small-box-output/summary.json [=["speed_limit": 0\.05,]=]
+  --file small-box-output/statistics.csv
+  -- ${BIN} small_box.prm --set "Time/Speed limit=0.05")
+spall_cli_test(speed_limit_automatic
+  --copy ${SPALL}/good/small_box.prm
+  --file-matches small-box-output/summary.json [=["status": "completed"]=]
+  --file-matches small-box-output/summary.json [=["speed_limit": 4031\.9[0-9]*,]=]
+  --file-matches small-box-output/summary.json [=["max_speed": 0\.1[0-9]*,]=]
+  -- ${BIN} small_box.prm)
+spall_cli_test(speed_limit_not_a_number
+  --copy ${SPALL}/good/small_box.prm --exit 1
+  --stderr [=[^spall: error: --set: Time/Speed limit: 'fast' is not a speed: give a non-negative number of m/s \(0 disables the guard\), or leave it empty for the automatic limit$]=]
+  --no-output small-box-output
+  -- ${BIN} small_box.prm --set "Time/Speed limit=fast")
+# The step-collapse guard: a neo-Hookean box squeezed by a converging
+# velocity stiffens, its automatic step shrinks at the tenth step, and a
+# Minimum time step fraction of 1 calls any shrinking a collapse.
+spall_cli_test(step_collapse_stops
+  --copy ${SPALL}/good/small_box.prm
+  --exit 2
+  --stderr [=[^spall: the run failed: time step collapsed: the step fell to [0-9.e+-]+ s, below Time/Minimum time step fraction = 1 of the step at the start, [0-9.e+-]+ s, at time [0-9.e+-]+ s \(step 10\): the largest P-wave speed is [0-9.e+-]+ m/s at \([0-9.e+-]+, [0-9.e+-]+, [0-9.e+-]+\) \([0-9.e+-]+ m/s at the start\)]=]
+  --file-matches small-box-output/summary.json [=["status": "failed"]=]
+  -- ${BIN} small_box.prm --set "Material/Model name=neo-Hookean"
+     --set "Initial conditions/Velocity expression=-50*(x-0.015)$<SEMICOLON> -50*(y-0.015)$<SEMICOLON> -50*(z-0.015)"
+     --set "Time/Minimum time step fraction=1")
 
 # spall material-point: one material point driven along a laboratory path.
 # The CSV has the documented columns and one row for t = 0 plus one per step;

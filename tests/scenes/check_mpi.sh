@@ -29,7 +29,7 @@ grep -q "on 2 ranks" np2.log || fail "the 2-rank run does not say it runs on 2 r
 python3 - "$work/np1/summary.json" "$work/np2/summary.json" <<'PY' || fail "summary.json differs"
 import json, sys
 a, b = (json.load(open(f)) for f in sys.argv[1:3])
-skip = {"wall_time", "peak_memory_bytes", "peak_memory_scope", "timers", "cpu_timers",
+skip = {"wall_time", "loop_wall_time", "peak_memory_bytes", "peak_memory_scope", "timers", "cpu_timers",
         "n_mpi_ranks", "n_threads"}
 bad = []
 for key in sorted(set(a) | set(b)):

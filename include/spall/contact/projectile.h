@@ -42,6 +42,20 @@ namespace Spall
        * its whole volume's; in plane strain, per metre of thickness). */
       bool axisymmetric = false;
 
+      /**
+       * The largest Contact damping that a step of @p step_ratio times the
+       * stable one keeps stable with this Penalty factor, for a node that
+       * carries a whole contact point (an FE vertex): with the largest
+       * material frequency omega_max = 2 / dt_stable, the penalty k =
+       * factor m / dt^2 and the damping c = 2 zeta sqrt(k m) acting on the
+       * half-step velocity, central differences are stable iff (omega_max
+       * dt)^2 + factor + 4 zeta sqrt(factor) < 4.
+       */
+      double stable_damping(const double step_ratio) const;
+      /** The largest step ratio (step / stable step) that keeps Contact
+       * damping stable in that sense; 0 if none does. */
+      double stable_step_ratio() const;
+
       static void declare_parameters(dealii::ParameterHandler &prm);
       /**
        * Read the subsection for a scene of dimension @p dim (and its

@@ -358,8 +358,13 @@ namespace Spall
        */
       void set_energy_weight(const std::vector<double> &weight);
 
-      /** Largest current material wave speed over all particles. */
-      double max_wave_speed() const;
+      /**
+       * Largest current material wave speed over the particles that are
+       * not released (a free mass point carries no stress and sets no
+       * step). Units: m/s. If @p where is given, the reference position
+       * of the particle that has it goes there.
+       */
+      double max_wave_speed(dealii::Point<dim> *where = nullptr) const;
 
       /**
        * Rows of shape function values at the points @p x: the physical

@@ -100,8 +100,12 @@ namespace Spall
                           dealii::Tensor<1, dim>       *force,
                           const bool                    probe = false);
 
-      /** Largest current material wave speed (over all ranks). Units: m/s. */
-      double max_wave_speed() const;
+      /**
+       * Largest current material wave speed (over all ranks). Units: m/s.
+       * If @p where is given, the centre of this rank's cell with the
+       * largest one goes there.
+       */
+      double max_wave_speed(dealii::Point<dim> *where = nullptr) const;
 
       /** Physical volume of the mesh (2 pi r dA axisymmetric), all ranks. */
       double total_volume() const;

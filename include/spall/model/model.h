@@ -194,8 +194,12 @@ namespace Spall
     /** Largest eigenvalue of M^-1 K by power iteration. Collective. */
     double max_eigenvalue_estimate(const unsigned int iterations);
 
-    /** Largest material wave speed. Collective. */
-    double max_wave_speed() const;
+    /**
+     * Largest material wave speed. Units: m/s. Collective. If @p where is
+     * given, where it is (a particle's reference position or an FE cell's
+     * centre) goes there.
+     */
+    double max_wave_speed(dealii::Point<dim> *where = nullptr) const;
 
     /** Velocity constraints (boundary conditions and coupling). */
     const Constraints::VelocityConstraints<dim> &

@@ -86,6 +86,9 @@ namespace Spall
     /** The VTU files of time @p t and the .pvd record. */
     void write_output(const double t);
     /** summary.json, with @p wall_time (units: s) as the run's. */
+    /** A warning when Projectile/Contact damping exceeds what the step
+     * keeps stable (ProjectileParameters::stable_damping()). */
+    void check_contact_damping();
     void write_summary(const std::string &status,
                        const std::string &message,
                        const double       wall_time);
@@ -120,6 +123,9 @@ namespace Spall
      * when it started) or the process's so far.
      */
     bool peak_memory_of_run = false;
+    /** Wall time of the time loop, from the first step to the last
+     * output (set-up excluded). Units: s. */
+    double loop_time = 0;
 
     // Output state.
     std::string                             directory;

@@ -101,9 +101,11 @@ namespace Spall
        */
       void complete_energies();
       /**
-       * "" while the run is sound; otherwise why it must stop: non-finite
-       * values (naming the node, the quantity, time and step) or an energy
-       * error above Time/Energy error bound. Implemented in
+       * "" while the run is sound; otherwise why it must stop, naming the
+       * time, the step, the place and the quantity: non-finite values; a
+       * node faster than Time/Speed limit; an automatic step that has
+       * collapsed below Time/Minimum time step fraction of the first; an
+       * energy error above Time/Energy error bound. Implemented in
        * energy_balance.cc.
        */
       std::string guard() const;
@@ -142,6 +144,18 @@ namespace Spall
       }
       /** The stable step and the eigenvalue it came from (1/s^2). */
       double stable_time_step = 0, lambda_max = 0;
+      /** The speed limit in force (m/s; 0: none), set by start(). */
+      double
+      speed_limit() const
+      {
+        return speed_limit_;
+      }
+      /** The largest node speed of any level so far. Units: m/s. */
+      double
+      max_speed() const
+      {
+        return max_speed_run;
+      }
 
     private:
       /** Pressure and gravity at time @p t into f_ext (if there are any). */
@@ -162,6 +176,14 @@ namespace Spall
       double h = 0, step_to = 0, d1 = 1, d2 = 1;
       /** The step and largest wave speed at the start. */
       double dt_0 = 0, wave_speed_0 = 0;
+      /** The speed guard's limit, the largest speed of this level (over
+       * all ranks) and of the run, and this rank's fastest node. Units:
+       * m/s. */
+      double       speed_limit_ = 0, max_speed_now = 0, max_speed_run = 0;
+      unsigned int fastest_node = 0;
+      bool         fastest_here = false;
+      /** Why the step collapsed ("" while it has not). */
+      std::string collapse;
 
       Vector f_int, f_ext, a;
       /** Constraint corrections and the nodes they touch. */

@@ -5,6 +5,8 @@
 
 #include <spall/base/plausibility.h>
 
+#include <algorithm>
+
 namespace Spall
 {
   namespace Time
@@ -19,6 +21,25 @@ namespace Spall
       double       energy_error_bound    = 0.05;
       double       mass_damping          = 0;
       unsigned int eigenvalue_iterations = 40;
+      /** Guard: the automatic step may not shrink below this fraction of
+       * the step at the start (0: off). */
+      double min_time_step_fraction = 0.01;
+      /** Guard: no node may move faster. Units: m/s. Negative: automatic
+       * (automatic_speed_limit()), 0: off. */
+      double speed_limit = -1;
+
+      /**
+       * The automatic speed limit: the larger of 3 times the fastest node
+       * at the start (@p initial_speed, units m/s: a striking velocity or
+       * an initial velocity) and the P-wave speed @p wave_speed (units:
+       * m/s) of the undeformed material, which a material velocity could
+       * only pass at a strain beyond 1.
+       */
+      static double
+      automatic_speed_limit(const double initial_speed, const double wave_speed)
+      {
+        return std::max(3 * initial_speed, wave_speed);
+      }
 
       static void declare_parameters(dealii::ParameterHandler &prm);
       void        parse_parameters(dealii::ParameterHandler &prm);
