@@ -77,3 +77,8 @@ spall_benchmark(hanchak_perforation hanchak_perforation ${Python3_EXECUTABLE}
   --smoke --markdown hanchak_perforation.md)
 spall_benchmark(large_deformation large_deformation ${Python3_EXECUTABLE}
   --smoke --markdown large_deformation.md)
+# The peer benchmark (doc/performance.md): Spall's side of the LAMMPS
+# peridynamic indenter in its smoke mode (3,487 particles, 20 steps; LAMMPS
+# is not run in CI).
+spall_benchmark(peri_indenter peri_indenter ${Python3_EXECUTABLE} --smoke
+  --markdown peri_indenter.md)

@@ -71,6 +71,17 @@ namespace Spall
                             dealii::Patterns::Double(0),
                             "Length along the axis. Boundary ids: 0 lateral "
                             "surface, 1 base, 2 top. Units: m.");
+          prm.declare_entry(
+            "Cells",
+            "mesh",
+            dealii::Patterns::Selection("mesh|lattice"),
+            "mesh: hexahedra of about the spacing from a gmsh mesh of the "
+            "disk, extruded (a polygonal surface). lattice: the cubic cells "
+            "of edge Particle spacing centred on the simple-cubic lattice "
+            "points, counted from the base centre, that lie in the closed "
+            "cylinder (a staircase surface; the cells reach half a spacing "
+            "beyond base and top), as a lattice code such as LAMMPS "
+            "(lattice sc, region cylinder) places its particles.");
         }
         prm.leave_subsection();
         prm.enter_subsection("Mesh");
@@ -256,6 +267,7 @@ namespace Spall
         axis   = prm.get("Axis") == "x" ? 0 : prm.get("Axis") == "y" ? 1 : 2;
         radius = prm.get_double("Radius");
         length = prm.get_double("Length");
+        cylinder_lattice = prm.get("Cells") == "lattice";
         prm.leave_subsection();
         prm.enter_subsection("Mesh");
         mesh_file       = prm.get("File name");
@@ -424,12 +436,20 @@ namespace Spall
                                            geometry.base_center[2]);
                   try
                     {
-                      cloud = particles_in_cylinder(c,
-                                                    geometry.axis,
-                                                    geometry.radius,
-                                                    geometry.length,
-                                                    geometry.spacing,
-                                                    face_quadrature_points);
+                      cloud = geometry.cylinder_lattice
+                                ? particles_in_cylinder_lattice(
+                                    c,
+                                    geometry.axis,
+                                    geometry.radius,
+                                    geometry.length,
+                                    geometry.spacing,
+                                    face_quadrature_points)
+                                : particles_in_cylinder(c,
+                                                        geometry.axis,
+                                                        geometry.radius,
+                                                        geometry.length,
+                                                        geometry.spacing,
+                                                        face_quadrature_points);
                     }
                   catch (const std::exception &e)
                     {

@@ -6,6 +6,7 @@
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/tria.h>
 
+#include <spall/efg/lattice_particles.h>
 #include <spall/efg/mesh_particles.h>
 
 #include <gtest/gtest.h>
@@ -499,6 +500,74 @@ TEST(MeshParticles, ErrorsNameTheFileAndElement)
       EXPECT_NEAR(total_measure(after), 0.25, 1e-12);
     }
 }
+
+// A cylinder filled the way a lattice code fills it (Geometry/Cylinder/Cells
+// = lattice; the peer benchmark's LAMMPS input, `lattice sc` in `region
+// cylinder y 0 0 5e-3 -5e-3 0`, creates 26,397 atoms): the lattice points
+// within the closed cylinder, a cube of the spacing around each.
+TEST(MeshParticles, CylinderLattice)
+{
+  const double           h = 0.00025, R = 0.005, L = 0.005;
+  const Point<3>         base(0, -0.005, 0);
+  const ParticleCloud<3> cloud =
+    particles_in_cylinder_lattice(base, 1, R, L, h, 1);
+  SCOPED_TRACE(cloud.description);
+  EXPECT_EQ(cloud.n_particles(), 26397u);
+  expect_valid(cloud);
+  EXPECT_LT(invariant_error(cloud), 1e-12);
+  EXPECT_NEAR(total_measure(cloud),
+              cloud.n_particles() * h * h * h,
+              1e-12 * total_measure(cloud));
+  // The particles are the lattice points themselves: multiples of h from
+  // the base centre, inside the closed cylinder, 21 layers from base to top.
+  std::set<long> layers;
+  for (const Point<3> &x : cloud.position)
+    {
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          const double k = (x[d] - base[d]) / h;
+          EXPECT_NEAR(k, std::round(k), 1e-9);
+        }
+      EXPECT_LE(x[0] * x[0] + x[2] * x[2], R * R * (1 + 1e-9));
+      layers.insert(std::lround((x[1] - base[1]) / h));
+    }
+  EXPECT_EQ(layers.size(), 21u);
+  EXPECT_EQ(*layers.begin(), 0);
+  EXPECT_EQ(*layers.rbegin(), 20);
+  // Ids: 1 on the base and 2 on the top (half a spacing beyond the end
+  // layers), 0 on the staircase around; the base and top are the lattice's
+  // disk of 1,257 cells (26,397 / 21).
+  const auto area = boundary_measure(cloud);
+  ASSERT_EQ(area.size(), 3u);
+  EXPECT_NEAR(area.at(1), 1257 * h * h, 1e-12);
+  EXPECT_NEAR(area.at(2), 1257 * h * h, 1e-12);
+  for (unsigned int q = 0; q < cloud.face_point.size(); ++q)
+    {
+      const Tensor<1, 3> &nw = cloud.face_weighted_normal[q];
+      const double        y  = cloud.face_point[q][1];
+      switch (cloud.face_boundary_id[q])
+        {
+          case 1:
+            EXPECT_NEAR(y, base[1] - h / 2, 1e-12);
+            EXPECT_LT(nw[1], 0);
+            break;
+          case 2:
+            EXPECT_NEAR(y, base[1] + L + h / 2, 1e-12);
+            EXPECT_GT(nw[1], 0);
+            break;
+          case 0:
+            EXPECT_EQ(nw[1], 0);
+            break;
+          default:
+            break;
+        }
+    }
+  // Too small a radius leaves only the axis.
+  EXPECT_THROW(particles_in_cylinder_lattice(base, 1, 0.5 * h, L, h, 1),
+               std::invalid_argument);
+}
+
+
 
 TEST(MeshParticles, Cylinder)
 {

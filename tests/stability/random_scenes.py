@@ -229,7 +229,7 @@ class Scene:
         if has_damage:
             # Rate effect and pressure function act on the damage: with it
             # off they must be off (the models refuse them otherwise).
-            damage = r.random() < 0.7
+            damage = r.random() < 0.8
             self.effects["Damage"] = damage
             for effect in ("Rate effect", "Pressure function"):
                 self.effects[effect] = damage and r.random() < 0.6
@@ -276,7 +276,7 @@ class Scene:
             if self.ideal != "axisymmetric" and r.random() < 0.5:
                 obliquity = round(r.uniform(0, 45), 1)
             cracking = (self.disc != "fe" and effects.get("Damage", False)
-                        and r.random() < 0.7)
+                        and r.random() < 0.9)
             friction = r.random() < 0.25
             effects["Cracking"] = cracking
             effects["Friction"] = friction

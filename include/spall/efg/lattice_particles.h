@@ -26,6 +26,23 @@ namespace Spall
                      const unsigned int face_quadrature_points);
 
     /**
+     * Particles at the lattice points of spacing @p spacing, counted from
+     * @p base_center, that lie in the closed cylinder of @p radius about
+     * the axis @p axis (0, 1, 2) from the base to @p length along it: one
+     * cubic cell of edge @p spacing centred on each, as a lattice code
+     * (LAMMPS's `lattice sc` with `region cylinder`) places its particles.
+     * The surface is a staircase; the cells reach half a spacing beyond
+     * the base and the top. Boundary ids: 0 lateral, 1 base, 2 top.
+     */
+    ParticleCloud<3>
+    particles_in_cylinder_lattice(const dealii::Point<3> &base_center,
+                                  const unsigned int      axis,
+                                  const double            radius,
+                                  const double            length,
+                                  const double            spacing,
+                                  const unsigned int face_quadrature_points);
+
+    /**
      * Number of cells along each axis of the box so that the cell size is as
      * close as possible to @p spacing (at least one cell per axis).
      */

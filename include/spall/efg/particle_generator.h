@@ -30,8 +30,11 @@ namespace Spall
       std::vector<double> base_center;
       unsigned int        axis   = 2;
       double              radius = 0, length = 0;
-      std::string         mesh_file;
-      double              mesh_size = 0;
+      /** Cylinder: cells on a simple-cubic lattice (true) or from a gmsh
+       * mesh of the disk (false). */
+      bool        cylinder_lattice = false;
+      std::string mesh_file;
+      double      mesh_size = 0;
       /** Geometry/Mesh/Parameters: ONELAB numbers set on a .geo. */
       Mesh::GeoParameters mesh_parameters;
 
