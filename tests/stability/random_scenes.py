@@ -623,6 +623,17 @@ def verdict(returncode, summary, problems):
     return "exit status %s, status %r: %s" % (returncode, status, message)
 
 
+def run_spall(command, work, timeout):
+    """The finished process of @p command run in @p work, or None (and a
+    FAILED line) if it did not end within @p timeout seconds."""
+    try:
+        return subprocess.run(command, cwd=work, capture_output=True,
+                              text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        print("FAILED: no end within %g s (a hang)" % timeout)
+        return None
+
+
 def run_scene(args):
     scene = Scene(args.seed, args.index).build()
     work = args.work
@@ -631,12 +642,9 @@ def run_scene(args):
     scene.write(work)
     print("scene %d of seed %d: %s" % (args.index, args.seed,
                                         " ".join(scene.drawn)))
-    command = [args.spall, "scene.prm", "--threads", "1"]
-    try:
-        done = subprocess.run(command, cwd=work, capture_output=True,
-                              text=True, timeout=args.timeout)
-    except subprocess.TimeoutExpired:
-        print("FAILED: no end within %g s (a hang)" % args.timeout)
+    done = run_spall([args.spall, "scene.prm", "--threads", "1"], work,
+                     args.timeout)
+    if done is None:
         return 1
     with open(os.path.join(work, "stdout.txt"), "w") as f:
         f.write(done.stdout)
@@ -681,11 +689,8 @@ def run_case(args):
     for entry in args.set or []:
         command += ["--set", entry]
     print(" ".join(command[1:]))
-    try:
-        done = subprocess.run(command, cwd=work, capture_output=True,
-                              text=True, timeout=args.timeout)
-    except subprocess.TimeoutExpired:
-        print("FAILED: no end within %g s (a hang)" % args.timeout)
+    done = run_spall(command, work, args.timeout)
+    if done is None:
         return 1
     problems, summary = check_outputs(os.path.join(work, "output"))
     failures = list(problems)
