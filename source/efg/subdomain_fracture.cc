@@ -304,6 +304,43 @@ namespace Spall
 
 
     template <int dim>
+    std::vector<unsigned int>
+    Subdomain<dim>::rows_separated(const std::vector<unsigned int> &candidates,
+                                   const Visibility &visible) const
+    {
+      Assert(!parameters.rebasing, dealii::ExcNotImplemented());
+      std::vector<unsigned char> separated(candidates.size(), 0);
+      tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, candidates.size(), 16),
+        [&](const tbb::blocked_range<std::size_t> &range) {
+          for (std::size_t r = range.begin(); r < range.end(); ++r)
+            {
+              const unsigned int i = candidates[r];
+              const auto s = gradient.start[i], e = gradient.start[i + 1];
+              auto       separates = [&](const dealii::Point<dim> &x) {
+                for (unsigned int k = s; k < e; ++k)
+                  if (!visible(gradient.node[k], x))
+                    return true;
+                return false;
+              };
+              bool found = separates(cloud.position[i]);
+              for (unsigned int q = cloud.face_start[i];
+                   !found && q < cloud.face_start[i + 1];
+                   ++q)
+                found = separates(cloud.face_point[q]);
+              separated[r] = found;
+            }
+        });
+      std::vector<unsigned int> rows;
+      for (std::size_t r = 0; r < candidates.size(); ++r)
+        if (separated[r])
+          rows.push_back(candidates[r]);
+      return rows;
+    }
+
+
+
+    template <int dim>
     void
     Subdomain<dim>::rebuild_rows(const std::vector<unsigned int> &particles,
                                  const Visibility                &visible)
@@ -407,6 +444,8 @@ namespace Spall
                                             const Visibility &,             \
                                             const MLSShapeFunctions<dim> &, \
                                             RowScratch &);                  \
+  template std::vector<unsigned int> Subdomain<dim>::rows_separated(        \
+    const std::vector<unsigned int> &, const Visibility &) const;           \
   template void Subdomain<dim>::rebuild_rows(                               \
     const std::vector<unsigned int> &, const Visibility &);                 \
   template CSRRows<double> Subdomain<dim>::shape_values_at(                 \

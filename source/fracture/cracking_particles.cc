@@ -132,6 +132,33 @@ namespace Spall
 
 
 
+    namespace
+    {
+      /**
+       * Whether @p crack lies between node @p J at @p XJ and the point
+       * @p x. Signed distances to the crack's plane; the cracked particle
+       * and the plane itself count as the positive side.
+       */
+      template <int dim>
+      bool
+      crack_hides(const Crack<dim>         &crack,
+                  const index_type          J,
+                  const dealii::Point<dim> &XJ,
+                  const dealii::Point<dim> &x)
+      {
+        const double d_J =
+          (crack.particle == J) ? 0.0 : (XJ - crack.centre) * crack.normal;
+        const double d_x = (x - crack.centre) * crack.normal;
+        if ((d_J >= 0) == (d_x >= 0))
+          return false;
+        const double             t = d_J / (d_J - d_x);
+        const dealii::Point<dim> p = XJ + t * (x - XJ);
+        return (p - crack.centre).norm_square() <= crack.radius * crack.radius;
+      }
+    } // namespace
+
+
+
     template <int dim>
     std::array<unsigned int, dim>
     CrackingParticles<dim>::bin_of(const dealii::Point<dim> &x) const
@@ -165,16 +192,7 @@ namespace Spall
         }
       const auto first = bin_of(lo), last = bin_of(hi);
       const auto hides = [&](const Crack<dim> &crack) {
-        // Signed distances to the crack's plane; the cracked particle and
-        // the plane itself count as the positive side.
-        const double d_J =
-          (crack.particle == J) ? 0.0 : (XJ - crack.centre) * crack.normal;
-        const double d_x = (x - crack.centre) * crack.normal;
-        if ((d_J >= 0) == (d_x >= 0))
-          return false;
-        const double             t = d_J / (d_J - d_x);
-        const dealii::Point<dim> p = XJ + t * (x - XJ);
-        return (p - crack.centre).norm_square() <= crack.radius * crack.radius;
+        return crack_hides(crack, J, XJ, x);
       };
       std::array<unsigned int, dim> b = first;
       while (true)
@@ -284,11 +302,12 @@ namespace Spall
       const double reach =
         particles.max_support_radius() + largest_radius + largest_spacing;
       std::vector<unsigned char> near_new_crack;
+      std::vector<unsigned int>  candidates;
       for (unsigned int k = n_rebuilt; k < crack_list.size(); ++k)
         {
           const auto near =
             particles.particles_within(crack_list[k].centre, reach);
-          rows.insert(rows.end(), near.begin(), near.end());
+          candidates.insert(candidates.end(), near.begin(), near.end());
           if (particles.rebasing())
             {
               near_new_crack.resize(particles.n_particles(), 0);
@@ -296,6 +315,27 @@ namespace Spall
                 near_new_crack[J] = 1;
             }
         }
+      std::sort(candidates.begin(), candidates.end());
+      candidates.erase(std::unique(candidates.begin(), candidates.end()),
+                       candidates.end());
+      // Of the rows near a new crack, only those that it separates
+      // change (cracks only hide nodes). The test is against the new
+      // cracks alone; re-based rows hold current neighbours and are all
+      // rebuilt.
+      if (!particles.rebasing() && !candidates.empty())
+        {
+          const auto &X     = particles.particles().position;
+          const auto  first = n_rebuilt;
+          candidates        = particles.rows_separated(
+            candidates,
+            [this, &X, first](const index_type J, const dealii::Point<dim> &x) {
+              for (unsigned int k = first; k < crack_list.size(); ++k)
+                if (crack_hides(crack_list[k], J, X[J], x))
+                  return false;
+              return true;
+            });
+        }
+      rows.insert(rows.end(), candidates.begin(), candidates.end());
       // A re-based row holds the nodes near its particle now, which may
       // have come from far away in the reference configuration, where the
       // cracks are: also the rows that hold a node near a new crack.

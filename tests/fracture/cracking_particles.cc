@@ -319,3 +319,104 @@ TEST(CrackingParticles, BinnedVisibilityEqualsAScanOfEveryCrack)
   check_visibility_against_every_crack<2>(12);
   check_visibility_against_every_crack<3>(8);
 }
+
+
+
+namespace
+{
+  /**
+   * Cracks added a few at a time to two identical lattices: one rebuilds
+   * only the rows a new crack separates (update()), the other every row
+   * after every update. A random displacement then gives the same F and
+   * the same physical displacement at every particle: the rows skipped
+   * would have been rebuilt to what they were.
+   */
+  template <int dim>
+  void
+  check_separated_rows_are_all_that_change(const unsigned int n)
+  {
+    auto                      material = elastic();
+    std::array<unsigned, dim> cells;
+    cells.fill(n);
+    dealii::Point<dim> upper;
+    for (unsigned int d = 0; d < dim; ++d)
+      upper[d] = n * h;
+    const auto idealization =
+      dim == 3 ? Idealization::three_dimensional : Idealization::plane_strain;
+    std::array<std::unique_ptr<EFG::Subdomain<dim>>, 2>              p;
+    std::array<std::unique_ptr<Fracture::CrackingParticles<dim>>, 2> f;
+    for (unsigned int k = 0; k < 2; ++k)
+      {
+        p[k] = std::make_unique<EFG::Subdomain<dim>>(
+          EFG::Parameters(),
+          idealization,
+          *material,
+          EFG::particles_in_box<dim>(dealii::Point<dim>(), upper, cells, 1));
+        p[k]->enable_fracture();
+        p[k]->setup();
+        f[k] = std::make_unique<Fracture::CrackingParticles<dim>>(
+          Fracture::Parameters(), *p[k], 0);
+      }
+    const unsigned int        N = p[0]->n_particles();
+    std::vector<unsigned int> all(N);
+    for (unsigned int i = 0; i < N; ++i)
+      all[i] = i;
+    std::mt19937                           random(5);
+    std::uniform_real_distribution<double> unit(-1, 1);
+    unsigned int                           n_cracks = 0;
+    for (unsigned int round = 0; round < 12; ++round)
+      {
+        for (unsigned int c = 0; c < 3; ++c)
+          {
+            const unsigned int i =
+              std::uniform_int_distribution<unsigned>(0, N - 1)(random);
+            dealii::Tensor<1, dim> normal;
+            for (unsigned int d = 0; d < dim; ++d)
+              normal[d] = unit(random);
+            if (normal.norm() < 0.1)
+              continue;
+            for (unsigned int k = 0; k < 2; ++k)
+              f[k]->add_crack(i, normal, 0.);
+          }
+        const auto changed = f[0]->update(0);
+        f[1]->update(0);
+        p[1]->rebuild_rows(all, f[1]->visibility());
+        EXPECT_LT(changed.size(), N);
+        n_cracks = f[0]->cracks().size();
+      }
+    ASSERT_EQ(n_cracks, f[1]->cracks().size());
+    EXPECT_GT(n_cracks, 20u);
+    typename EFG::Subdomain<dim>::Vector force;
+    for (unsigned int i = 0; i < N; ++i)
+      {
+        dealii::Tensor<1, dim> u;
+        for (unsigned int d = 0; d < dim; ++d)
+          u[d] = 1e-4 * unit(random);
+        for (unsigned int k = 0; k < 2; ++k)
+          p[k]->displacement[i] = u;
+      }
+    for (unsigned int k = 0; k < 2; ++k)
+      p[k]->compute_forces(0, force);
+    const auto u0      = p[0]->physical_displacement();
+    const auto u1      = p[1]->physical_displacement();
+    double     worst_F = 0, worst_u = 0;
+    for (unsigned int i = 0; i < N; ++i)
+      {
+        worst_F = std::max(worst_F,
+                           (p[0]->deformation_gradient()[i] -
+                            p[1]->deformation_gradient()[i])
+                             .norm());
+        worst_u = std::max(worst_u, (u0[i] - u1[i]).norm());
+      }
+    EXPECT_LT(worst_F, 1e-15);
+    EXPECT_LT(worst_u, 1e-18);
+  }
+} // namespace
+
+
+
+TEST(CrackingParticles, RowsThatNoNewCrackSeparatesStayTheSame)
+{
+  check_separated_rows_are_all_that_change<2>(14);
+  check_separated_rows_are_all_that_change<3>(8);
+}

@@ -209,6 +209,19 @@ namespace Spall
       void rebuild_rows(const std::vector<unsigned int> &particles,
                         const Visibility                &visible);
 
+      /**
+       * Of the particles @p candidates, those whose row pairs one of its
+       * cell points with one of its nodes that @p visible hides (ascending,
+       * as given): with @p visible testing the new cracks only, the rows a
+       * new crack changes. Cracks only hide, so a row none of whose pairs
+       * a new crack separates has the same visible nodes at every point
+       * and would be rebuilt to the same shape functions. Without
+       * re-basing (the rows' nodes are then their reference neighbours).
+       */
+      std::vector<unsigned int>
+      rows_separated(const std::vector<unsigned int> &candidates,
+                     const Visibility                &visible) const;
+
       /** Whether the rows are re-based on large deformation. */
       bool
       rebasing() const
