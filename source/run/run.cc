@@ -285,6 +285,14 @@ namespace Spall
               }
           }
         const bool stop = loop.at_end() || status == "failed" || exited;
+        if (!loop.level_is_finite())
+          {
+            // Nothing of a non-finite level is written: the outputs stay
+            // those of the levels before, and the summary reports the last
+            // finite one (the message names the level that failed).
+            loop.rewind_to_last_finite_level();
+            break;
+          }
         postprocess(stop);
         if (stop)
           break;

@@ -144,6 +144,31 @@ namespace Spall
       // round-off and their ratio means nothing.
       if (time.step > 10)
         energy.max_error = std::max(energy.max_error, energy.error);
+      if (level_is_finite())
+        {
+          finite_time   = time;
+          finite_energy = energy;
+        }
+    }
+
+
+
+    template <int dim>
+    bool
+    CentralDifference<dim>::level_is_finite() const
+    {
+      return std::isfinite(energy.kinetic) &&
+             std::isfinite(energy.internal_work);
+    }
+
+
+
+    template <int dim>
+    void
+    CentralDifference<dim>::rewind_to_last_finite_level()
+    {
+      time   = finite_time;
+      energy = finite_energy;
     }
 
 
@@ -154,8 +179,7 @@ namespace Spall
     {
       const double t    = time.t;
       const auto   step = time.step;
-      if (!std::isfinite(energy.kinetic) ||
-          !std::isfinite(energy.internal_work))
+      if (!level_is_finite())
         {
           const auto &u = model.displacement;
           const auto &v = model.velocity;
@@ -213,8 +237,10 @@ namespace Spall
 
 
 
-#define INSTANTIATE(dim)                                            \
-  template void        CentralDifference<dim>::complete_energies(); \
+#define INSTANTIATE(dim)                                                      \
+  template void        CentralDifference<dim>::complete_energies();           \
+  template bool        CentralDifference<dim>::level_is_finite() const;       \
+  template void        CentralDifference<dim>::rewind_to_last_finite_level(); \
   template std::string CentralDifference<dim>::guard() const;
     SPALL_INSTANTIATE(INSTANTIATE)
 #undef INSTANTIATE

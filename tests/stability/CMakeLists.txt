@@ -54,3 +54,15 @@ foreach(disc coupled efg fe)
     --set "Output/Output interval=0.1" --set "Output/Statistics interval=1000"
     --max-energy-error 0.01 --min-steps 100000)
 endforeach()
+
+# A guard that trips on NaN leaves no NaN behind: a pressure that turns
+# into NaN at 20 us makes the velocities NaN; the run stops on the
+# non-finite guard, and no output (statistics, VTU, summary) holds a NaN,
+# the summary reporting the last finite level.
+spall_stability_case(non_finite_leaves_no_nan
+  --scene ${CMAKE_SOURCE_DIR}/tests/scenes/good/small_box.prm
+  --set "Output/Output directory=output"
+  --set "Boundary conditions/Pressure boundaries=0"
+  "--set=Boundary conditions/Pressure/Function expression=t > 2e-5 ? sqrt(-1) : 1e6"
+  --set "Output/Output interval=1e-5" --set "Output/Statistics interval=1"
+  --expect-failure "^non-finite velocity component 0 at particle [0-9]+ .*at time 2\\.1[0-9.e+-]+ s, step 11$")

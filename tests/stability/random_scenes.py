@@ -21,8 +21,9 @@ field. The safety factor of the automatic step is drawn from 0.5 to 0.95.
         check the outputs of a run in DIR
     random_scenes.py case --spall BIN --scene FILE --work DIR [--set E=V]...
             [--jittered-mesh 2:40,20:0.2,0.1] [--max-energy-error X]
-            [--min-steps N]
-        one fixed hard case: the run must complete, with no non-finite
+            [--min-steps N] [--expect-failure REGEX]
+        one fixed hard case: the run must complete (or, with
+        --expect-failure, stop with a matching message), with no non-finite
         output, at most that energy balance error and at least N steps
     random_scenes.py self-test
         the checker finds a NaN planted in each kind of output file
@@ -706,7 +707,16 @@ def run_case(args):
                   summary.get("max_speed", float("nan")),
                   summary.get("speed_limit", float("nan")),
                   summary.get("wall_time", float("nan"))))
-        if summary.get("status") != "completed":
+        if args.expect_failure:
+            if summary.get("status") != "failed" or done.returncode != 2 or \
+                    not re.search(args.expect_failure,
+                                  summary.get("message", "")):
+                failures.append("expected a failure matching %r, got exit "
+                                "%d, status %r: %s" % (
+                                    args.expect_failure, done.returncode,
+                                    summary.get("status"),
+                                    summary.get("message", "")))
+        elif summary.get("status") != "completed":
             failures.append("status %r: %s" % (summary.get("status"),
                                                summary.get("message", "")))
         if args.max_energy_error is not None and \
@@ -808,6 +818,9 @@ def main():
     k.add_argument("--jittered-mesh")
     k.add_argument("--max-energy-error", type=float)
     k.add_argument("--min-steps", type=int, default=0)
+    k.add_argument("--expect-failure", metavar="REGEX",
+                   help="the run must stop (exit 2) with a message matching "
+                        "REGEX, its outputs still free of NaN")
     k.add_argument("--timeout", type=float, default=600)
     sub.add_parser("self-test")
     args = parser.parse_args()

@@ -109,6 +109,15 @@ namespace Spall
        * energy_balance.cc.
        */
       std::string guard() const;
+      /** Whether the energies of this level are finite (the non-finite
+       * guard has not tripped). */
+      bool level_is_finite() const;
+      /**
+       * After the non-finite guard: the clock and energies of the last
+       * level whose energies were finite, so that what is reported (the
+       * summary) is consistent with what was written before.
+       */
+      void rewind_to_last_finite_level();
       /** Whether t^n is the last level (end time or step limit). */
       bool
       at_end() const
@@ -184,6 +193,9 @@ namespace Spall
       bool         fastest_here = false;
       /** Why the step collapsed ("" while it has not). */
       std::string collapse;
+      /** The clock and energies of the last level with finite energies. */
+      Clock         finite_time;
+      EnergyBalance finite_energy;
 
       Vector f_int, f_ext, a;
       /** Constraint corrections and the nodes they touch. */
