@@ -31,12 +31,14 @@ namespace Spall
       {
         prm.declare_entry("Zone shape",
                           "box",
-                          Patterns::Selection("box|cylinder"),
+                          Patterns::Selection("box|cylinder|sphere"),
                           "Shape of the EFG zone for Discretization = "
                           "coupled: the cells whose centroid lies inside "
                           "become particles. 'cylinder' is 3D only (in the "
                           "axisymmetric section the zone around the axis "
-                          "is a box in r-z).");
+                          "is a box in r-z); 'sphere' (a disc in 2D) has "
+                          "its centre at Zone base center and the radius "
+                          "Zone radius.");
         prm.declare_entry("Zone lower corner",
                           "0, 0, 0",
                           point,
@@ -48,7 +50,8 @@ namespace Spall
         prm.declare_entry("Zone base center",
                           "0, 0, 0",
                           point,
-                          "Centre of the base of a cylinder zone. Units: m.");
+                          "Centre of the base of a cylinder zone, or the "
+                          "centre of a sphere zone. Units: m.");
         prm.declare_entry("Zone axis",
                           "z",
                           Patterns::Selection("x|y|z"),
@@ -56,7 +59,7 @@ namespace Spall
         prm.declare_entry("Zone radius",
                           "0",
                           Patterns::Double(0),
-                          "Radius of a cylinder zone. Units: m.");
+                          "Radius of a cylinder or sphere zone. Units: m.");
         prm.declare_entry("Zone length",
                           "0",
                           Patterns::Double(0),
@@ -71,6 +74,24 @@ namespace Spall
                           "particle support radii: 2 x EFG/Dilation x the "
                           "mean size of the zone cells at the interface "
                           "(doc/design.md §5). Units: m.");
+        prm.declare_entry(
+          "Weight profile",
+          "layers",
+          Patterns::Selection("layers|depth"),
+          "How the bridging-domain weight alpha, constant on each cell, "
+          "falls across the overlap band. 'layers': by the cell's layer, "
+          "counted in cells from the far field (a zone cell that shares a "
+          "vertex with a far-field cell is in layer 0, one that shares a "
+          "vertex with layer k in layer k + 1), alpha = 1 - (k + 1/2) h / w "
+          "with h the mean size of the zone cells at the interface and w "
+          "the Overlap width: the weight jumps only between layers, so on "
+          "a staircase interface (a curved zone cut from a hex mesh) the "
+          "ties stay as few as on a plane one. 'depth': alpha = 1 - d / w "
+          "with d the distance of the cell's centre to the interface; on a "
+          "staircase every cell has its own weight, the ties sit on almost "
+          "every face of the band and over-constrain it (doc/coupling.md, "
+          "'Oblique, shear and curved'). On a plane interface of a "
+          "structured mesh the two are the same.");
       }
       prm.leave_subsection();
     }
@@ -91,14 +112,20 @@ namespace Spall
         x.resize(dim);
         return x;
       };
-      shape = prm.get("Zone shape") == "box" ? Shape::box : Shape::cylinder;
-      lower_corner  = get_point("Zone lower corner");
-      upper_corner  = get_point("Zone upper corner");
-      base_center   = get_point("Zone base center");
-      axis          = prm.get("Zone axis")[0] - 'x';
-      radius        = prm.get_double("Zone radius");
-      length        = prm.get_double("Zone length");
-      overlap_width = prm.get_double("Overlap width");
+      const std::string shape_name = prm.get("Zone shape");
+      shape                        = shape_name == "box"        ? Shape::box
+                                     : shape_name == "cylinder" ? Shape::cylinder
+                                                                : Shape::sphere;
+      lower_corner                 = get_point("Zone lower corner");
+      upper_corner                 = get_point("Zone upper corner");
+      base_center                  = get_point("Zone base center");
+      axis                         = prm.get("Zone axis")[0] - 'x';
+      radius                       = prm.get_double("Zone radius");
+      length                       = prm.get_double("Zone length");
+      overlap_width                = prm.get_double("Overlap width");
+      weight_profile               = prm.get("Weight profile") == "layers"
+                                       ? WeightProfile::layers
+                                       : WeightProfile::depth;
       prm.leave_subsection();
       if (shape == Shape::box)
         {
@@ -107,6 +134,12 @@ namespace Spall
               throw InputError("Coupling/Zone upper corner",
                                "must be above the lower corner in every "
                                "coordinate");
+        }
+      else if (shape == Shape::sphere)
+        {
+          if (!(radius > 0))
+            throw InputError("Coupling/Zone radius",
+                             "a sphere zone needs a positive Zone radius");
         }
       else
         {
@@ -136,7 +169,15 @@ namespace Spall
     unsigned int
     Zone<dim>::n_parts() const
     {
-      return parameters.shape == Parameters::Shape::box ? 2 * dim : 3;
+      switch (parameters.shape)
+        {
+          case Parameters::Shape::box:
+            return 2 * dim;
+          case Parameters::Shape::cylinder:
+            return 3;
+          default:
+            return 1;
+        }
     }
 
 
@@ -164,6 +205,13 @@ namespace Spall
           const unsigned int d = part / 2;
           return part % 2 == 0 ? x[d] - p.lower_corner[d]
                                : p.upper_corner[d] - x[d];
+        }
+      if (p.shape == Parameters::Shape::sphere)
+        {
+          double r2 = 0;
+          for (unsigned int d = 0; d < dim; ++d)
+            r2 += (x[d] - p.base_center[d]) * (x[d] - p.base_center[d]);
+          return p.radius - std::sqrt(r2);
         }
       // Cylinder (3D): signed distances, positive inside.
       const double s = x[p.axis] - p.base_center[p.axis];
@@ -199,9 +247,20 @@ namespace Spall
     {
       if (!zone->contains(x))
         return 1.0;
-      return std::clamp(1.0 - zone->depth(x) / overlap_width,
-                        0.0,
-                        1.0 - minimum_particle_weight);
+      // The band cells by the first coordinate of their centres; a centre
+      // recomputed from the same vertices matches to round-off.
+      const double tolerance = 1e-9 * overlap_width;
+      auto         k         = std::lower_bound(band_cell_weight.begin(),
+                                band_cell_weight.end(),
+                                x[0] - tolerance,
+                                [](const std::pair<Point<dim>, double> &a,
+                                   const double b) { return a.first[0] < b; });
+      for (; k != band_cell_weight.end() && k->first[0] <= x[0] + tolerance;
+           ++k)
+        if (k->first.distance(x) <= tolerance)
+          return k->second;
+      // Not a band cell's centre: a deeper zone cell (no FE left there).
+      return 0.0;
     }
 
 
@@ -351,15 +410,93 @@ namespace Spall
                              : n_sizes > 0 ? default_width * size_sum / n_sizes
                                            : default_width;
 
-      const double      width = result.overlap_width;
+      const double width = result.overlap_width;
+      // The weight of each zone cell, from which the band follows (alpha >
+      // 0).
+      std::vector<double> alpha(mesh.n_active_cells(), 1.0);
+      const auto          clamped = [](const double a) {
+        return std::clamp(a,
+                          0.0,
+                          1.0 - Conversion<dim>::minimum_particle_weight);
+      };
+      if (parameters.weight_profile == Parameters::WeightProfile::depth)
+        {
+          for (const auto &cell : mesh.active_cell_iterators())
+            if (in_zone[cell->active_cell_index()])
+              alpha[cell->active_cell_index()] =
+                zone.depth(cell->center()) < width
+                  ? clamped(1.0 - zone.depth(cell->center()) / width)
+                  : 0.0;
+        }
+      else
+        {
+          // Layers counted in cells from the far field, across vertices
+          // (so that at a convex corner of a box zone they are the
+          // depth's L-shaped layers, and a staircase has as many layers as
+          // a plane interface, not one weight per cell).
+          const double layer_size   = n_sizes > 0 ? size_sum / n_sizes : width;
+          const auto   vertex_cells = GridTools::vertex_to_cell_map(mesh);
+          constexpr unsigned int    none = numbers::invalid_unsigned_int;
+          std::vector<unsigned int> layer(mesh.n_active_cells(), none);
+          std::vector<typename Triangulation<dim>::active_cell_iterator> front;
+          for (const auto &cell : mesh.active_cell_iterators())
+            if (in_zone[cell->active_cell_index()])
+              {
+                bool at_far_field = false;
+                for (const unsigned int v : cell->vertex_indices())
+                  for (const auto &other : vertex_cells[cell->vertex_index(v)])
+                    at_far_field |= !in_zone[other->active_cell_index()];
+                if (at_far_field)
+                  {
+                    layer[cell->active_cell_index()] = 0;
+                    front.push_back(cell);
+                  }
+              }
+          for (unsigned int k = 0;
+               !front.empty() && (k + 0.5) * layer_size < width;
+               ++k)
+            {
+              std::vector<typename Triangulation<dim>::active_cell_iterator>
+                next;
+              for (const auto &cell : front)
+                {
+                  alpha[cell->active_cell_index()] =
+                    clamped(1.0 - (k + 0.5) * layer_size / width);
+                  for (const unsigned int v : cell->vertex_indices())
+                    for (const auto &other :
+                         vertex_cells[cell->vertex_index(v)])
+                      if (in_zone[other->active_cell_index()] &&
+                          layer[other->active_cell_index()] == none)
+                        {
+                          layer[other->active_cell_index()] = k + 1;
+                          next.push_back(other);
+                        }
+                }
+              front = std::move(next);
+            }
+          for (const auto &cell : mesh.active_cell_iterators())
+            if (in_zone[cell->active_cell_index()] &&
+                (layer[cell->active_cell_index()] == none ||
+                 (layer[cell->active_cell_index()] + 0.5) * layer_size >=
+                   width))
+              alpha[cell->active_cell_index()] = 0.0;
+        }
       std::vector<bool> keep(mesh.n_active_cells(), true);
       for (const auto &cell : mesh.active_cell_iterators())
         if (in_zone[cell->active_cell_index()])
           {
-            const bool band = zone.depth(cell->center()) < width;
+            const bool band = alpha[cell->active_cell_index()] > 0;
             keep[cell->active_cell_index()] = band;
             result.n_band_cells += band;
+            if (band)
+              result.band_cell_weight.emplace_back(
+                cell->center(), alpha[cell->active_cell_index()]);
           }
+      std::sort(result.band_cell_weight.begin(),
+                result.band_cell_weight.end(),
+                [](const auto &a, const auto &b) {
+                  return a.first[0] < b.first[0];
+                });
 
       // Particles of the zone cells.
       const FE_Q<dim>      fe(1);
@@ -390,14 +527,9 @@ namespace Spall
       // Weights per cell, and the coupling points: the face points of
       // every face across which the particles' weight 1 - alpha jumps
       // (including the zone's interface, where it jumps from 0).
-      std::vector<double> alpha(mesh.n_active_cells(), 1.0);
       for (const auto &cell : mesh.active_cell_iterators())
         if (in_zone[cell->active_cell_index()])
-          {
-            alpha[cell->active_cell_index()] = result.fe_weight(cell->center());
-            result.particle_fe_weight.push_back(
-              alpha[cell->active_cell_index()]);
-          }
+          result.particle_fe_weight.push_back(alpha[cell->active_cell_index()]);
       for (const auto &cell : mesh.active_cell_iterators())
         if (in_zone[cell->active_cell_index()])
           for (const unsigned int f : cell->face_indices())

@@ -19,26 +19,48 @@ namespace
 {
   using namespace Spall;
 
+  /**
+   * The box zone of a bar (two plane interfaces), or with @p curved a disc
+   * (2D) or ball (3D) in the middle of a cube: a curved interface that the
+   * mesh cuts as a staircase, with the weights of @p profile.
+   */
   std::string
-  scene_text(const int dim, const std::string &discretization)
+  scene_text(const int          dim,
+             const std::string &discretization,
+             const bool         curved  = false,
+             const std::string &profile = "layers")
   {
     std::ostringstream s;
     s << "set Dimension = " << dim << "\n"
       << "set Discretization = " << discretization << "\n"
       << "subsection Geometry\n  set Region = box\n"
-      << "  set Particle spacing = 0.01\n  subsection Box\n"
-      << (dim == 2 ? "    set Lower corner = 0, 0\n"
-                     "    set Upper corner = 0.16, 0.04\n"
-                   : "    set Lower corner = 0, 0, 0\n"
-                     "    set Upper corner = 0.12, 0.03, 0.03\n")
-      << "  end\nend\n"
-      << "subsection Coupling\n  set Zone shape = box\n"
-      << (dim == 2 ? "  set Zone lower corner = 0.04, -1\n"
-                     "  set Zone upper corner = 0.12, 1\n"
-                   : "  set Zone lower corner = 0.03, -1, -1\n"
-                     "  set Zone upper corner = 0.09, 1, 1\n")
-      << "  set Overlap width = 0.02\nend\n"
-      << "subsection Material\n  set Model name = linear elastic\n"
+      << "  set Particle spacing = 0.01\n  subsection Box\n";
+    if (curved)
+      s << (dim == 2 ? "    set Lower corner = 0, 0\n"
+                       "    set Upper corner = 0.14, 0.14\n"
+                     : "    set Lower corner = 0, 0, 0\n"
+                       "    set Upper corner = 0.1, 0.1, 0.1\n")
+        << "  end\nend\n"
+        << "subsection Coupling\n  set Zone shape = sphere\n"
+        << (dim == 2 ? "  set Zone base center = 0.07, 0.07\n"
+                       "  set Zone radius = 0.05\n"
+                     : "  set Zone base center = 0.05, 0.05, 0.05\n"
+                       "  set Zone radius = 0.038\n")
+        << "  set Overlap width = 0.02\n"
+        << "  set Weight profile = " << profile << "\nend\n";
+    else
+      s << (dim == 2 ? "    set Lower corner = 0, 0\n"
+                       "    set Upper corner = 0.16, 0.04\n"
+                     : "    set Lower corner = 0, 0, 0\n"
+                       "    set Upper corner = 0.12, 0.03, 0.03\n")
+        << "  end\nend\n"
+        << "subsection Coupling\n  set Zone shape = box\n"
+        << (dim == 2 ? "  set Zone lower corner = 0.04, -1\n"
+                       "  set Zone upper corner = 0.12, 1\n"
+                     : "  set Zone lower corner = 0.03, -1, -1\n"
+                       "  set Zone upper corner = 0.09, 1, 1\n")
+        << "  set Overlap width = 0.02\nend\n";
+    s << "subsection Material\n  set Model name = linear elastic\n"
       << "  subsection Linear elastic\n    set Density = 2440\n"
       << "    set Young's modulus = 35.7e9\n    set Poisson's ratio = 0.2\n"
       << "    set Kinematics = small strain\n  end\nend\n"
@@ -79,14 +101,18 @@ namespace
 
   template <int dim>
   void
-  patch_test(const std::string &discretization)
+  patch_test(const std::string &discretization,
+             const bool         curved    = false,
+             const std::string &profile   = "layers",
+             const double       tolerance = 1e-8)
   {
-    auto  built = SpallTest::build_model<dim>("patch-" + discretization +
-                                               std::to_string(dim),
-                                             scene_text(dim, discretization));
-    auto &model = *built.model;
-    const unsigned int n = model.n_nodes();
-    const unsigned int N = dim * n;
+    auto built = SpallTest::build_model<dim>(
+      "patch-" + discretization + std::to_string(dim) +
+        (curved ? "-curved-" + profile : ""),
+      scene_text(dim, discretization, curved, profile));
+    auto              &model = *built.model;
+    const unsigned int n     = model.n_nodes();
+    const unsigned int N     = dim * n;
 
     // Stiffness K = -df/du by columns (exact: the forces are linear).
     std::vector<dealii::Tensor<1, dim>> f0, f1;
@@ -178,8 +204,8 @@ namespace
               << " coupling); max |u - B X| / max |B X| = " << error / scale
               << ", max |sigma - C:B| / |C:B| = " << stress_error / sigma.norm()
               << "\n";
-    EXPECT_LT(error / scale, 1e-8);
-    EXPECT_LT(stress_error / sigma.norm(), 1e-8);
+    EXPECT_LT(error / scale, tolerance);
+    EXPECT_LT(stress_error / sigma.norm(), tolerance);
   }
 } // namespace
 
@@ -213,4 +239,29 @@ TEST(CouplingPatchTest, Particles3D)
 TEST(CouplingPatchTest, Coupled3D)
 {
   patch_test<3>("coupled");
+}
+
+
+// A curved interface cut from the mesh (a staircase): any weights per cell
+// keep the patch test exact, whether they fall by layers or by depth.
+TEST(CouplingPatchTest, Coupled2DDiscLayers)
+{
+  patch_test<2>("coupled", true, "layers");
+}
+
+TEST(CouplingPatchTest, Coupled2DDiscDepth)
+{
+  // With weights by depth every band cell of the staircase has its own
+  // weight, the ties sit on almost every face of the band (120 tie points
+  // for 204 FE nodes here, against 88 with layers) and are nearly
+  // dependent; the test's small compliance on the multiplier rows then
+  // moves the solution by more than round-off: measured 4.0e-9 in u and
+  // 2.1e-8 in stress (layers: 3e-12 and 2e-11). Exact up to that, hence
+  // 1e-6 here.
+  patch_test<2>("coupled", true, "depth", 1e-6);
+}
+
+TEST(CouplingPatchTest, Coupled3DBallLayers)
+{
+  patch_test<3>("coupled", true, "layers");
 }

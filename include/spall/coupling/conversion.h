@@ -36,7 +36,9 @@ namespace Spall
       enum class Shape
       {
         box,
-        cylinder
+        cylinder,
+        /** A ball (a disc in 2D): centre base_center, radius radius. */
+        sphere
       };
       Shape               shape = Shape::box;
       std::vector<double> lower_corner, upper_corner;
@@ -45,6 +47,16 @@ namespace Spall
       double              radius = 0, length = 0;
       /** Width of the overlap band. Units: m. 0: automatic. */
       double overlap_width = 0;
+      /**
+       * How alpha falls across the band: by layers of cells counted from
+       * the far field, or by the depth of the cell's centre.
+       */
+      enum class WeightProfile
+      {
+        layers,
+        depth
+      };
+      WeightProfile weight_profile = WeightProfile::layers;
 
       static void declare_parameters(dealii::ParameterHandler &prm);
       void        parse_parameters(dealii::ParameterHandler &prm,
@@ -52,11 +64,11 @@ namespace Spall
     };
 
     /**
-     * The EFG zone: a box or a cylinder. Its surface is split into parts
-     * (the 2 dim faces of a box; the mantle and the two end caps of a
-     * cylinder); the parts that lie inside the body are the interface to
-     * the FE far field, and the depth of a point is its distance to the
-     * nearest interface part.
+     * The EFG zone: a box, a cylinder or a sphere. Its surface is split
+     * into parts (the 2 dim faces of a box; the mantle and the two end caps
+     * of a cylinder; the sphere is one part); the parts that lie inside the
+     * body are the interface to the FE far field, and the depth of a point is
+     * its distance to the nearest interface part.
      */
     template <int dim>
     class Zone
@@ -115,8 +127,9 @@ namespace Spall
      *
      * The bridging-domain energy weight alpha is constant on each cell:
      * alpha_c = fe_weight(centre of c), which is 1 outside the zone and
-     * falls linearly with the depth of the centre to 0 at the inner edge of
-     * the band; the particle of a zone cell carries 1 - alpha_c, at least
+     * falls linearly with the cell's layer (or the depth of its centre,
+     * Parameters::weight_profile) to 0 at the inner edge of the band; the
+     * particle of a zone cell carries 1 - alpha_c, at least
      * minimum_particle_weight (so that no particle has a vanishing mass and
      * the stable step stays that of the mesh; any weights per cell keep
      * the patch test exact). The
@@ -143,10 +156,18 @@ namespace Spall
       std::unique_ptr<Zone<dim>> zone;
       /** alpha_c of the cell of each particle. */
       std::vector<double> particle_fe_weight;
+      /**
+       * alpha_c of the band cells, by the centre of the cell (as
+       * CellAccessor::center() gives it), sorted by its first coordinate.
+       */
+      std::vector<std::pair<dealii::Point<dim>, double>> band_cell_weight;
       /** Where the two velocity fields are tied. Units: m. */
       std::vector<dealii::Point<dim>> coupling_points;
 
-      /** FE energy weight at a point (the centre of a cell). */
+      /**
+       * FE energy weight of the cell with centre @p x (1 outside the zone,
+       * 0 for a zone cell outside the band).
+       */
       double fe_weight(const dealii::Point<dim> &x) const;
 
       /**
