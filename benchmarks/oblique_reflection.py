@@ -31,6 +31,7 @@ measures, as tests/coupling/wave_interface.cc does for the bar:
   /usr/bin/python3 benchmarks/oblique_reflection.py [--binary build/spall]
       [--sizes 20] [--angles 0,30,60] [--waves P,S] [--set ENTRY=VALUE ...]
       [--label NAME] [--efg] [--csv FILE] [--geometry strip|disc]
+      [--spacing H] [--keep DIR]
 
 --geometry disc replaces the strip by a disc zone of radius 0.2 m at
 (1.0, 2.0) (Zone shape = sphere): a curved interface that the square mesh
@@ -50,7 +51,7 @@ SCENE = os.path.join(ROOT, 'parameter_files', 'oblique-wave-coupled.prm')
 RHO, E, NU, V = 2440.0, 35.7e9, 0.2, 1.0
 CP = math.sqrt(E * (1 - NU) / ((1 + NU) * (1 - 2 * NU)) / RHO)
 CS = math.sqrt(E / (2 * (1 + NU)) / RHO)
-H = 0.01
+H = 0.01  # the scene's; --spacing changes it for all runs
 LX, LY = 1.8, 4.0
 # The geometries: the plane strip of the scene file, and a disc zone (a
 # curved interface cut from the square mesh: a staircase) for --geometry
@@ -60,6 +61,14 @@ GEOMETRIES = {
     'strip': {'x0': 0.7, 'x1': 0.9, 'sets': [],
               'reflect': [(0.45, 2.4), (0.45, 2.6), (0.45, 2.8)],
               'transmit': [(1.0, 2.4), (1.0, 2.6), (1.0, 2.8)]},
+    # The strip in a body 2.2 m high (the cheaper scene of
+    # tests/coupling/oblique_interface.cc for 0 and 30 degrees; at 60
+    # degrees the face y = 0, driven also where it bounds the zone, would
+    # reach the transmission probes within the pulse).
+    'strip-short': {'x0': 0.7, 'x1': 0.9, 'ly': 2.2,
+                    'sets': ['Geometry/Box/Upper corner=1.8, 2.2'],
+                    'reflect': [(0.45, 1.2), (0.45, 1.4), (0.45, 1.6)],
+                    'transmit': [(1.0, 1.2), (1.0, 1.4), (1.0, 1.6)]},
     'disc': {'x0': 0.8, 'x1': 0.8,
              'sets': ['Coupling/Zone shape=sphere', 'Coupling/Zone base center=1.0, 2.0',
                       'Coupling/Zone radius=0.2'],
@@ -108,7 +117,7 @@ class Case:
         # is a reflection of a reflection, so they are let in.)
         n = 4000
         for i in range(n + 1):
-            yy = LY * i / n
+            yy = GEOMETRY.get('ly', LY) * i / n
             ends.append(self.phase(LX, yy) + math.hypot(LX - x, yy - y) / self.c)
         t1 = min(ends)
         # Both interfaces' specular reflections must lie inside.
@@ -130,17 +139,17 @@ def run(binary, scratch, case, disc, extra, label):
     name = '%s-%s%g-%g-%s' % (disc, case.wave, case.angle, case.sizes, label)
     if disc == 'fe':
         # One FE reference per case and geometry: reuse it.
-        key = (case.wave, case.angle, case.sizes)
+        key = (case.wave, case.angle, case.sizes, H, tuple(GEOMETRY['sets']))
         if key in FE_CACHE:
             return FE_CACHE[key]
     out = os.path.join(scratch, name)
     args = [binary, SCENE, '--threads', '1']
-    sets = ['Discretization=' + disc] + case.overrides() + [
+    sets = ['Discretization=' + disc, 'Geometry/Particle spacing=%g' % H] + case.overrides() + [
         'Output/Write particles=false', 'Output/Write FE mesh=false',
         'Output/Test mode=true', 'Output/Output directory=' + out,
         'Output/Probe points=' + '; '.join(
             '%g, %g' % p for p in GEOMETRY['reflect'] + GEOMETRY['transmit'])
-    ] + (GEOMETRY['sets'] if disc == 'coupled' else []) + extra
+    ] + [x for x in GEOMETRY['sets'] if disc == 'coupled' or x.startswith('Geometry/')] + extra
     for s in sets:
         args += ['--set', s]
     p = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -151,7 +160,7 @@ def run(binary, scratch, case, disc, extra, label):
     summary = json.load(open(os.path.join(out, 'summary.json')))
     result = {'probes': probes, 'summary': summary}
     if disc == 'fe':
-        FE_CACHE[(case.wave, case.angle, case.sizes)] = result
+        FE_CACHE[(case.wave, case.angle, case.sizes, H, tuple(GEOMETRY['sets']))] = result
     return result
 
 
@@ -235,14 +244,17 @@ def main():
     ap.add_argument('--set', action='append', default=[], dest='sets')
     ap.add_argument('--label', default='default')
     ap.add_argument('--geometry', default='strip', choices=sorted(GEOMETRIES))
+    ap.add_argument('--spacing', type=float, default=0.01,
+                    help='cell size h of all runs (the pulse stays --sizes cells long)')
     ap.add_argument('--efg', action='store_true', help='also run pure EFG')
     ap.add_argument('--csv', default=None, help='append the rows to this file')
     ap.add_argument('--keep', default=None,
                     help='run in this directory and keep the runs (default: a '
                     'temporary one)')
     a = ap.parse_args()
-    global GEOMETRY
+    global GEOMETRY, H
     GEOMETRY = GEOMETRIES[a.geometry]
+    H = a.spacing
     rows = []
     with (tempfile.TemporaryDirectory() if a.keep is None
           else _Keep(a.keep)) as scratch:
@@ -252,7 +264,7 @@ def main():
                     case = Case(wave, angle, sizes)
                     fe = run(a.binary, scratch, case, 'fe', [], 'ref')
                     c = run(a.binary, scratch, case, 'coupled', a.sets, a.label)
-                    row = {'label': a.label, 'geometry': a.geometry, 'wave': wave, 'angle': angle, 'sizes': sizes,
+                    row = {'label': a.label, 'geometry': a.geometry, 'h': H, 'wave': wave, 'angle': angle, 'sizes': sizes,
                            'reflection_pct': 100 * reflection(case, c, fe),
                            'transmission_pct': 100 * transmission(case, c, fe),
                            'fe_tail_pct': 100 * reflection(case, fe, {'probes': {

@@ -92,6 +92,20 @@ namespace Spall
           "every face of the band and over-constrain it (doc/coupling.md, "
           "'Oblique, shear and curved'). On a plane interface of a "
           "structured mesh the two are the same.");
+        prm.declare_entry(
+          "Tie rows",
+          "face mean",
+          Patterns::Selection("face mean|face points"),
+          "How the two velocity fields are tied on each particle-cell face "
+          "across which the weight jumps. 'face mean': one constraint per "
+          "face and component, the mean of v_FE - v_EFG over the face's "
+          "points (EFG/Face quadrature points per direction): a piecewise "
+          "constant multiplier, which is the patch test's, so the patch "
+          "test stays exact on flat faces, and the ties are as many as the "
+          "faces whatever the face rule. 'face points': one constraint per "
+          "face point; with 2 points per direction they are 2 (2D) or 4 "
+          "(3D) per face and lock the band (doc/coupling.md, 'Oblique, "
+          "shear and curved').");
       }
       prm.leave_subsection();
     }
@@ -123,9 +137,11 @@ namespace Spall
       radius                       = prm.get_double("Zone radius");
       length                       = prm.get_double("Zone length");
       overlap_width                = prm.get_double("Overlap width");
-      weight_profile               = prm.get("Weight profile") == "layers"
-                                       ? WeightProfile::layers
-                                       : WeightProfile::depth;
+      tie_rows       = prm.get("Tie rows") == "face mean" ? TieRows::face_mean
+                                                          : TieRows::face_points;
+      weight_profile = prm.get("Weight profile") == "layers"
+                         ? WeightProfile::layers
+                         : WeightProfile::depth;
       prm.leave_subsection();
       if (shape == Shape::box)
         {
@@ -352,6 +368,8 @@ namespace Spall
                  const unsigned int        face_quadrature_points)
     {
       Conversion<dim> result;
+      result.tie_rows = parameters.tie_rows;
+      result.coupling_face_start.push_back(0);
       result.zone     = std::make_unique<Zone<dim>>(parameters);
       Zone<dim> &zone = *result.zone;
 
@@ -545,8 +563,13 @@ namespace Spall
                 continue;
               face_values.reinit(cell, f);
               for (unsigned int q = 0; q < face_values.n_quadrature_points; ++q)
-                result.coupling_points.push_back(
-                  face_values.quadrature_point(q));
+                {
+                  result.coupling_points.push_back(
+                    face_values.quadrature_point(q));
+                  result.coupling_point_weight.push_back(face_values.JxW(q));
+                }
+              result.coupling_face_start.push_back(
+                result.coupling_points.size());
             }
       {
         std::ostringstream s;

@@ -28,9 +28,11 @@ namespace
   scene_text(const int          dim,
              const std::string &discretization,
              const bool         curved  = false,
-             const std::string &profile = "layers")
+             const std::string &profile = "layers",
+             const std::string &extra   = "")
   {
     std::ostringstream s;
+    s << extra;
     s << "set Dimension = " << dim << "\n"
       << "set Discretization = " << discretization << "\n"
       << "subsection Geometry\n  set Region = box\n"
@@ -104,12 +106,13 @@ namespace
   patch_test(const std::string &discretization,
              const bool         curved    = false,
              const std::string &profile   = "layers",
-             const double       tolerance = 1e-8)
+             const double       tolerance = 1e-8,
+             const std::string &extra     = "")
   {
     auto built = SpallTest::build_model<dim>(
       "patch-" + discretization + std::to_string(dim) +
-        (curved ? "-curved-" + profile : ""),
-      scene_text(dim, discretization, curved, profile));
+        (curved ? "-curved-" + profile : "") + (extra.empty() ? "" : "-extra"),
+      scene_text(dim, discretization, curved, profile, extra));
     auto              &model = *built.model;
     const unsigned int n     = model.n_nodes();
     const unsigned int N     = dim * n;
@@ -264,4 +267,16 @@ TEST(CouplingPatchTest, Coupled2DDiscDepth)
 TEST(CouplingPatchTest, Coupled3DBallLayers)
 {
   patch_test<3>("coupled", true, "layers");
+}
+
+// Two face points per direction: one tie per face (their mean) keeps the
+// patch test exact, since the patch test's multiplier is constant on each
+// face.
+TEST(CouplingPatchTest, Coupled3DBallTwoFacePoints)
+{
+  patch_test<3>("coupled",
+                true,
+                "layers",
+                1e-8,
+                "subsection EFG\n  set Face quadrature points = 2\nend\n");
 }

@@ -57,6 +57,15 @@ namespace Spall
         depth
       };
       WeightProfile weight_profile = WeightProfile::layers;
+      /**
+       * One tie per face (the mean over its points) or one per face point.
+       */
+      enum class TieRows
+      {
+        face_mean,
+        face_points
+      };
+      TieRows tie_rows = TieRows::face_mean;
 
       static void declare_parameters(dealii::ParameterHandler &prm);
       void        parse_parameters(dealii::ParameterHandler &prm,
@@ -161,8 +170,17 @@ namespace Spall
        * CellAccessor::center() gives it), sorted by its first coordinate.
        */
       std::vector<std::pair<dealii::Point<dim>, double>> band_cell_weight;
-      /** Where the two velocity fields are tied. Units: m. */
+      /**
+       * Where the two velocity fields are tied: the face points of the tie
+       * faces, face f's from coupling_face_start[f] to
+       * coupling_face_start[f + 1], with their quadrature weights
+       * (JxW). Units: m, m^(dim-1).
+       */
       std::vector<dealii::Point<dim>> coupling_points;
+      std::vector<double>             coupling_point_weight;
+      std::vector<unsigned int>       coupling_face_start;
+      /** One tie row per face or per face point. */
+      Parameters::TieRows tie_rows = Parameters::TieRows::face_mean;
 
       /**
        * FE energy weight of the cell with centre @p x (1 outside the zone,
