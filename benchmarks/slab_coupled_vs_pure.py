@@ -1,0 +1,65 @@
+#!/usr/bin/env python3
+"""The coupled slab's back-face history against pure EFG and pure FE
+(issue 13; doc/coupling.md, "Oblique, shear and curved interfaces").
+
+Runs build/spall on parameter_files/slab-impact-zone-3d.prm (5 mm, 129,600
+cells, 120 us; one thread) four times: coupled with the default weights
+(layers), coupled with Coupling/Weight profile = depth (the rule before
+issue 13), efg and fe. Prints, for the probe's v_z (back face, in the EFG
+zone): the value at 107 us (where the old coupled run had its late
+excursion), and the largest difference over the run of each coupled run
+from efg and from fe, also as a fraction of fe's peak |v_z|; and efg
+against fe. About a minute in all.
+
+  /usr/bin/python3 benchmarks/slab_coupled_vs_pure.py [--binary build/spall]
+"""
+import argparse, json, os, subprocess, sys, tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, '..'))
+sys.path.insert(0, HERE)
+from oblique_reflection import read_csv, interpolate  # noqa: E402
+
+SCENE = os.path.join(ROOT, 'parameter_files', 'slab-impact-zone-3d.prm')
+RUNS = [('coupled', []), ('coupled, depth weights', ['Coupling/Weight profile=depth']),
+        ('efg', ['Discretization=efg']), ('fe', ['Discretization=fe'])]
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument('--binary', default=os.path.join(ROOT, 'build', 'spall'))
+    a = ap.parse_args()
+    r = {}
+    with tempfile.TemporaryDirectory() as scratch:
+        for i, (name, sets) in enumerate(RUNS):
+            out = os.path.join(scratch, str(i))
+            args = [a.binary, SCENE, '--threads', '1']
+            for s in ['Output/Write particles=false', 'Output/Write FE mesh=false',
+                      'Output/Test mode=true', 'Output/Output directory=' + out] + sets:
+                args += ['--set', s]
+            subprocess.run(args, check=True, stdout=subprocess.DEVNULL)
+            p = read_csv(os.path.join(out, 'probes.csv'))
+            summary = json.load(open(os.path.join(out, 'summary.json')))
+            r[name] = (p['time'], p['p0_vz'], summary)
+    peak = max(abs(v) for v in r['fe'][1])
+
+    def difference(a, b):
+        ta, va, _ = r[a]
+        tb, vb, _ = r[b]
+        return max(abs(interpolate(ta, va, t) - interpolate(tb, vb, t)) for t in tb)
+
+    for name, _ in RUNS:
+        t, v, s = r[name]
+        print('%-24s band cells %5s, tie rows %6s, steps %d, v_z(107 us) = %+.4f m/s, '
+              'peak %.4f m/s' % (name, s.get('n_band_cells', 0),
+                                  s.get('n_coupling_constraints', 0), s['n_steps'],
+                                  interpolate(t, v, 1.07e-4), max(abs(x) for x in v)))
+    for a_, b_ in [('coupled', 'efg'), ('coupled, depth weights', 'efg'), ('coupled', 'fe'),
+                   ('coupled, depth weights', 'fe'), ('efg', 'fe')]:
+        d = difference(a_, b_)
+        print('max |%s - %s| over the run: %.4f m/s = %.1f %% of the fe peak'
+              % (a_, b_, d, 100 * d / peak))
+
+
+if __name__ == '__main__':
+    main()
