@@ -37,6 +37,8 @@ measures, as tests/coupling/wave_interface.cc does for the bar:
 (1.0, 2.0) (Zone shape = sphere): a curved interface that the square mesh
 cuts as a staircase; the transmission probes are then at x = 1.5 m behind
 it, and the reflection a mean of the disc's back-scatter at x = 0.45 m.
+--geometry ball3d (with --spacing 0.02 --waves P --angles 0) is the 3D
+counterpart: a ball zone of radius 0.2 m in a 1.7 x 1 x 1 m block.
 
 --set passes extra overrides to the coupled runs only (e.g.
 'Coupling/Overlap width=0.05'), so one thing can be varied at a time; the FE
@@ -69,6 +71,27 @@ GEOMETRIES = {
                     'sets': ['Geometry/Box/Upper corner=1.8, 2.2'],
                     'reflect': [(0.45, 1.2), (0.45, 1.4), (0.45, 1.6)],
                     'transmit': [(1.0, 1.2), (1.0, 1.4), (1.0, 1.6)]},
+    # 3D: a ball zone of radius 0.2 m at (0.9, 0.5, 0.5) in a block
+    # 1.7 x 1.0 x 1.0 m (a staircase surface in all three directions), a P
+    # pulse along x driven on x = 0 and the four lateral faces; for
+    # --spacing 0.02 (10 cells across the radius, 212,500 cells).
+    'ball3d': {'x0': 0.7, 'x1': 0.7, 'ly': 1.0, 'lx': 1.7, 'dim': 3,
+               'sets': ['Coupling/Zone shape=sphere',
+                        'Coupling/Zone base center=0.9, 0.5, 0.5',
+                        'Coupling/Zone radius=0.2'],
+               'common': ['Dimension=3', 'Geometry/Box/Lower corner=0, 0, 0',
+                          'Coupling/Zone lower corner=0.7, -1, -1',
+                          'Coupling/Zone upper corner=0.9, 5, 5',
+                          'Geometry/Box/Upper corner=1.7, 1.0, 1.0',
+                          'Boundary conditions/Velocity boundaries=0, 2, 3, 4, 5',
+                          'Boundary conditions/Prescribed velocity/Components=x, y, z',
+                          'Boundary conditions/Prescribed velocity/Function expression='
+                          'if(t-(x*k+y*s)/c > 0, if(t-(x*k+y*s)/c < T, '
+                          'V*a*sin(pi*(t-(x*k+y*s)/c)/T)^2, 0), 0); '
+                          'if(t-(x*k+y*s)/c > 0, if(t-(x*k+y*s)/c < T, '
+                          'V*b*sin(pi*(t-(x*k+y*s)/c)/T)^2, 0), 0); 0'],
+               'reflect': [(0.45, 0.5, 0.5), (0.45, 0.4, 0.5), (0.45, 0.5, 0.4)],
+               'transmit': [(1.35, 0.5, 0.5), (1.35, 0.45, 0.5), (1.35, 0.5, 0.45)]},
     'disc': {'x0': 0.8, 'x1': 0.8,
              'sets': ['Coupling/Zone shape=sphere', 'Coupling/Zone base center=1.0, 2.0',
                       'Coupling/Zone radius=0.2'],
@@ -118,7 +141,8 @@ class Case:
         n = 4000
         for i in range(n + 1):
             yy = GEOMETRY.get('ly', LY) * i / n
-            ends.append(self.phase(LX, yy) + math.hypot(LX - x, yy - y) / self.c)
+            lx = GEOMETRY.get('lx', LX)
+            ends.append(self.phase(lx, yy) + math.hypot(lx - x, yy - y) / self.c)
         t1 = min(ends)
         # Both interfaces' specular reflections must lie inside.
         last = ((2 * GEOMETRY['x1'] - x) * self.k + y * self.s) / self.c + self.T
@@ -126,7 +150,7 @@ class Case:
         return t0, t1
 
     def end_time(self):
-        return max(self.window(x, y)[1] for x, y in GEOMETRY['reflect']) + 2e-6
+        return max(self.window(p[0], p[1])[1] for p in GEOMETRY['reflect']) + 2e-6
 
     def overrides(self):
         cs = ('V=%g, T=%.10g, c=%.10g, k=%.10g, s=%.10g, a=%.10g, b=%.10g'
@@ -148,8 +172,9 @@ def run(binary, scratch, case, disc, extra, label):
         'Output/Write particles=false', 'Output/Write FE mesh=false',
         'Output/Test mode=true', 'Output/Output directory=' + out,
         'Output/Probe points=' + '; '.join(
-            '%g, %g' % p for p in GEOMETRY['reflect'] + GEOMETRY['transmit'])
-    ] + [x for x in GEOMETRY['sets'] if disc == 'coupled' or x.startswith('Geometry/')] + extra
+            ', '.join('%g' % c for c in p) for p in GEOMETRY['reflect'] + GEOMETRY['transmit'])
+    ] + GEOMETRY.get('common', []) + [
+        x for x in GEOMETRY['sets'] if disc == 'coupled' or x.startswith('Geometry/')] + extra
     for s in sets:
         args += ['--set', s]
     p = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -200,7 +225,7 @@ def reflection(case, a, b):
     """Mean over the probes 0-2 of int |v_a - v_b|^2 dt / (3 T V^2 / 8)."""
     pa, pb = a['probes'], b['probes']
     total = 0.0
-    for p, (x, y) in enumerate(GEOMETRY['reflect']):
+    for p, (x, y, *_) in enumerate(GEOMETRY['reflect']):
         t0, t1 = case.window(x, y)
         n = 4000
         s = 0.0
@@ -228,7 +253,7 @@ def peak(case, r, p, x, y):
 def transmission(case, a, b):
     """Largest |peak_a / peak_b - 1| over the probes 3-5, with its sign."""
     worst = 0.0
-    for i, (x, y) in enumerate(GEOMETRY['transmit']):
+    for i, (x, y, *_) in enumerate(GEOMETRY['transmit']):
         e = peak(case, a, 3 + i, x, y) / peak(case, b, 3 + i, x, y) - 1
         if abs(e) > abs(worst):
             worst = e
