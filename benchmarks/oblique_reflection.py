@@ -297,6 +297,7 @@ def main():
                                else fe['probes']['time'] for k in fe['probes']}}),
                            'n_particles': c['summary']['n_particles'],
                            'n_band_cells': c['summary']['n_band_cells'],
+                           'n_tie_rows': c['summary']['n_coupling_constraints'],
                            'dt_coupled': c['summary']['time_step'],
                            'dt_fe': fe['summary']['time_step'],
                            'sets': '; '.join(a.sets)}
@@ -315,6 +316,10 @@ def main():
     if a.csv:
         new = not os.path.exists(a.csv)
         fields = list(rows[0].keys())
+        if not new:
+            # Append in the file's own columns (an older file may lack some).
+            with open(a.csv) as f:
+                fields = next(csv.reader(f))
         with open(a.csv, 'a', newline='') as f:
             w = csv.DictWriter(f, fieldnames=fields, extrasaction='ignore')
             if new:
