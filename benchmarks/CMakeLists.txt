@@ -82,3 +82,9 @@ spall_benchmark(large_deformation large_deformation ${Python3_EXECUTABLE}
 # is not run in CI).
 spall_benchmark(peri_indenter peri_indenter ${Python3_EXECUTABLE} --smoke
   --markdown peri_indenter.md)
+# Issue 13's interface scripts: one oblique case at a coarse spacing, and the
+# slab comparison at 2 cm cells to 60 us (doc/coupling.md has the real runs).
+spall_benchmark(oblique_reflection oblique_reflection ${Python3_EXECUTABLE}
+  --angles 30 --waves P --spacing 0.02)
+spall_benchmark(slab_coupled_vs_pure slab_coupled_vs_pure ${Python3_EXECUTABLE}
+  --smoke)

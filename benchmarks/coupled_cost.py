@@ -36,6 +36,7 @@ on one thread, on a small slab (SMOKE_SET below), and writes into
 of the script, so that it cannot rot; its numbers measure nothing.
 """
 import argparse, csv, json, os, statistics, subprocess, sys, tempfile, time
+from spall_csv import read_csv  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, '..'))
@@ -53,18 +54,6 @@ SMOKE_SET = ['Geometry/Particle spacing=0.01',
              'V=1, T=1e-5, a=0.02',
              'Time/End time=3e-5',
              'Output/Probe points=0.005, 0.005, 0.06']
-
-
-def read_csv(filename):
-    with open(filename) as f:
-        rows = list(csv.reader(f))
-    names = [n.split(' [')[0].strip() for n in rows[0]]
-    cols = {n: [] for n in names}
-    for r in rows[1:]:
-        if len(r) == len(names):
-            for n, x in zip(names, r):
-                cols[n].append(float(x))
-    return cols
 
 
 def peak_and_arrival(t, v):

@@ -42,6 +42,7 @@ unless --output says otherwise: every line of the script, so that it cannot
 rot, in about ten runs of a few seconds.
 """
 import argparse, concurrent.futures, csv, json, math, os, subprocess, sys, tempfile
+from spall_csv import read_csv, interpolate  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, '..'))
@@ -55,19 +56,6 @@ X_A, X_B, ZONE_START = 0.4, 1.4, 0.8
 DEFAULT_DILATION = 1.6
 # The window ends at (2 x_zone + x_A) / c = 4.96e-4 s; run a little past it.
 END_TIME = 5.1e-4
-
-
-def read_csv(filename):
-    with open(filename) as f:
-        rows = list(csv.reader(f))
-    names = [n.split(' [')[0].strip() for n in rows[0]]
-    cols = {n: [] for n in names}
-    for r in rows[1:]:
-        if len(r) != len(names):
-            continue
-        for n, x in zip(names, r):
-            cols[n].append(float(x))
-    return cols
 
 
 def pulse_duration(sizes):
@@ -123,24 +111,6 @@ def run(binary, scratch, key):
     return {'t': probes['time'], 'vA': probes['p0_vx'], 'sB': probes['p1_sxx'],
             'n_particles': summary['n_particles'], 'n_fe_cells': summary['n_fe_cells'],
             'n_band_cells': summary['n_band_cells'], 'dt': summary['time_step']}
-
-
-def interpolate(t, f, x):
-    # Linear, clamped at the ends (as in tests/coupling/wave_interface.cc).
-    lo, hi = 0, len(t)
-    while lo < hi:
-        mid = (lo + hi) // 2
-        if t[mid] < x:
-            lo = mid + 1
-        else:
-            hi = mid
-    k = lo
-    if k == 0:
-        return f[0]
-    if k >= len(t):
-        return f[-1]
-    a = (x - t[k - 1]) / (t[k] - t[k - 1])
-    return (1 - a) * f[k - 1] + a * f[k]
 
 
 def window_energy(a, b, T):

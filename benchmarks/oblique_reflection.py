@@ -45,6 +45,7 @@ counterpart: a ball zone of radius 0.2 m in a 1.7 x 1 x 1 m block.
 reference does not depend on them. Each run takes 10-40 s on one thread.
 """
 import argparse, csv, json, math, os, subprocess, sys, tempfile
+from spall_csv import read_csv, interpolate  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, '..'))
@@ -99,19 +100,6 @@ GEOMETRIES = {
              'transmit': [(1.5, 1.9), (1.5, 2.0), (1.5, 2.1)]},
 }
 GEOMETRY = GEOMETRIES['strip']
-
-
-def read_csv(filename):
-    with open(filename) as f:
-        rows = list(csv.reader(f))
-    names = [n.split(' [')[0].strip() for n in rows[0]]
-    cols = {n: [] for n in names}
-    for r in rows[1:]:
-        if len(r) != len(names):
-            continue
-        for n, x in zip(names, r):
-            cols[n].append(float(x))
-    return cols
 
 
 class Case:
@@ -202,23 +190,6 @@ class _Keep:
 
     def __exit__(self, *args):
         return False
-
-
-def interpolate(t, f, x):
-    lo, hi = 0, len(t)
-    while lo < hi:
-        mid = (lo + hi) // 2
-        if t[mid] < x:
-            lo = mid + 1
-        else:
-            hi = mid
-    k = lo
-    if k == 0:
-        return f[0]
-    if k >= len(t):
-        return f[-1]
-    a = (x - t[k - 1]) / (t[k] - t[k - 1])
-    return (1 - a) * f[k - 1] + a * f[k]
 
 
 def reflection(case, a, b):

@@ -11,14 +11,17 @@ excursion), and the largest difference over the run of each coupled run
 from efg and from fe, also as a fraction of fe's peak |v_z|; and efg
 against fe. About a minute in all.
 
-  /usr/bin/python3 benchmarks/slab_coupled_vs_pure.py [--binary build/spall]
+  /usr/bin/python3 benchmarks/slab_coupled_vs_pure.py [--binary build/spall] [--smoke]
+
+--smoke (ctest benchmarks/slab_coupled_vs_pure): the slab at 2 cm cells to
+30 us, so that every line runs in seconds; its numbers measure nothing.
 """
 import argparse, json, os, subprocess, sys, tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, '..'))
 sys.path.insert(0, HERE)
-from oblique_reflection import read_csv, interpolate  # noqa: E402
+from spall_csv import read_csv, interpolate  # noqa: E402
 
 SCENE = os.path.join(ROOT, 'parameter_files', 'slab-impact-zone-3d.prm')
 RUNS = [('coupled', []), ('coupled, depth weights', ['Coupling/Weight profile=depth']),
@@ -28,20 +31,24 @@ RUNS = [('coupled', []), ('coupled, depth weights', ['Coupling/Weight profile=de
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('--binary', default=os.path.join(ROOT, 'build', 'spall'))
+    ap.add_argument('--smoke', action='store_true')
     a = ap.parse_args()
+    smoke = ['Geometry/Particle spacing=0.02', 'Time/End time=6e-5'] if a.smoke else []
     r = {}
     with tempfile.TemporaryDirectory() as scratch:
         for i, (name, sets) in enumerate(RUNS):
             out = os.path.join(scratch, str(i))
             args = [a.binary, SCENE, '--threads', '1']
             for s in ['Output/Write particles=false', 'Output/Write FE mesh=false',
-                      'Output/Test mode=true', 'Output/Output directory=' + out] + sets:
+                      'Output/Test mode=true', 'Output/Output directory=' + out] + smoke + sets:
                 args += ['--set', s]
             subprocess.run(args, check=True, stdout=subprocess.DEVNULL)
             p = read_csv(os.path.join(out, 'probes.csv'))
             summary = json.load(open(os.path.join(out, 'summary.json')))
             r[name] = (p['time'], p['p0_vz'], summary)
     peak = max(abs(v) for v in r['fe'][1])
+    if not peak > 0:
+        sys.exit('the wave has not reached the probe (fe peak |v_z| = 0)')
 
     def difference(a, b):
         ta, va, _ = r[a]

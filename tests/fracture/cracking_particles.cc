@@ -242,6 +242,28 @@ TEST(CrackingParticles, ReleasedParticleLeavesEveryRow)
 
 namespace
 {
+  /** A lattice of n^dim particles of spacing h, set up for fracture. */
+  template <int dim>
+  std::unique_ptr<EFG::Subdomain<dim>>
+  cracking_lattice(const Material::Interface &material, const unsigned int n)
+  {
+    std::array<unsigned, dim> cells;
+    cells.fill(n);
+    dealii::Point<dim> upper;
+    for (unsigned int d = 0; d < dim; ++d)
+      upper[d] = n * h;
+    auto particles = std::make_unique<EFG::Subdomain<dim>>(
+      EFG::Parameters(),
+      dim == 3 ? Idealization::three_dimensional : Idealization::plane_strain,
+      material,
+      EFG::particles_in_box<dim>(dealii::Point<dim>(), upper, cells, 1));
+    particles->enable_fracture();
+    particles->setup();
+    return particles;
+  }
+
+
+
   /**
    * The binned visibility query against a scan of every crack: random
    * cracks through a third of a lattice of n^dim particles, random nodes
@@ -251,19 +273,9 @@ namespace
   void
   check_visibility_against_every_crack(const unsigned int n)
   {
-    auto                      material = elastic();
-    std::array<unsigned, dim> cells;
-    cells.fill(n);
-    dealii::Point<dim> upper;
-    for (unsigned int d = 0; d < dim; ++d)
-      upper[d] = n * h;
-    EFG::Subdomain<dim> particles(
-      EFG::Parameters(),
-      dim == 3 ? Idealization::three_dimensional : Idealization::plane_strain,
-      *material,
-      EFG::particles_in_box<dim>(dealii::Point<dim>(), upper, cells, 1));
-    particles.enable_fracture();
-    particles.setup();
+    auto                 material  = elastic();
+    auto                 lattice   = cracking_lattice<dim>(*material, n);
+    EFG::Subdomain<dim> &particles = *lattice;
     Fracture::CrackingParticles<dim>       fracture(Fracture::Parameters(),
                                               particles,
                                               0);
@@ -335,25 +347,12 @@ namespace
   void
   check_separated_rows_are_all_that_change(const unsigned int n)
   {
-    auto                      material = elastic();
-    std::array<unsigned, dim> cells;
-    cells.fill(n);
-    dealii::Point<dim> upper;
-    for (unsigned int d = 0; d < dim; ++d)
-      upper[d] = n * h;
-    const auto idealization =
-      dim == 3 ? Idealization::three_dimensional : Idealization::plane_strain;
-    std::array<std::unique_ptr<EFG::Subdomain<dim>>, 2>              p;
+    auto                                                material = elastic();
+    std::array<std::unique_ptr<EFG::Subdomain<dim>>, 2> p;
     std::array<std::unique_ptr<Fracture::CrackingParticles<dim>>, 2> f;
     for (unsigned int k = 0; k < 2; ++k)
       {
-        p[k] = std::make_unique<EFG::Subdomain<dim>>(
-          EFG::Parameters(),
-          idealization,
-          *material,
-          EFG::particles_in_box<dim>(dealii::Point<dim>(), upper, cells, 1));
-        p[k]->enable_fracture();
-        p[k]->setup();
+        p[k] = cracking_lattice<dim>(*material, n);
         f[k] = std::make_unique<Fracture::CrackingParticles<dim>>(
           Fracture::Parameters(), *p[k], 0);
       }
