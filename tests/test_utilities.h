@@ -7,6 +7,7 @@
 #include <spall/run/run.h>
 #include <spall/scene/scene.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -93,6 +94,22 @@ namespace SpallTest
           }
       }
     return columns;
+  }
+
+  /** f at x from the samples f(t) (t ascending): linear, clamped at the
+   * ends. */
+  inline double
+  interpolate(const std::vector<double> &t,
+              const std::vector<double> &f,
+              const double               x)
+  {
+    const auto k = std::lower_bound(t.begin(), t.end(), x) - t.begin();
+    if (k == 0)
+      return f.front();
+    if (k >= static_cast<long>(t.size()))
+      return f.back();
+    const double w = (x - t[k - 1]) / (t[k] - t[k - 1]);
+    return (1 - w) * f[k - 1] + w * f[k];
   }
 } // namespace SpallTest
 

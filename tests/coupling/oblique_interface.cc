@@ -153,19 +153,7 @@ namespace
     return SpallTest::read_csv(dir + "/probes.csv");
   }
 
-  double
-  interpolate(const std::vector<double> &t,
-              const std::vector<double> &f,
-              const double               x)
-  {
-    const auto k = std::lower_bound(t.begin(), t.end(), x) - t.begin();
-    if (k == 0)
-      return f.front();
-    if (k >= static_cast<long>(t.size()))
-      return f.back();
-    const double w = (x - t[k - 1]) / (t[k] - t[k - 1]);
-    return (1 - w) * f[k - 1] + w * f[k];
-  }
+  using SpallTest::interpolate;
 
   double
   reflection(const Case &c, const Geometry &g, const Probes &a, const Probes &b)

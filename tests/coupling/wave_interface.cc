@@ -49,19 +49,7 @@ namespace
     return {p.at("time"), p.at("p0_vx"), p.at("p1_sxx")};
   }
 
-  double
-  interpolate(const std::vector<double> &t,
-              const std::vector<double> &f,
-              const double               x)
-  {
-    const auto k = std::lower_bound(t.begin(), t.end(), x) - t.begin();
-    if (k == 0)
-      return f.front();
-    if (k >= static_cast<long>(t.size()))
-      return f.back();
-    const double a = (x - t[k - 1]) / (t[k] - t[k - 1]);
-    return (1 - a) * f[k - 1] + a * f[k];
-  }
+  using SpallTest::interpolate;
 
   /** Reflected energy fraction at probe 0, net of the FE-only tail. */
   double
