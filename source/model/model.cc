@@ -1038,11 +1038,13 @@ namespace Spall
   {
     double             c = 0;
     dealii::Point<dim> fe_where, efg_where;
+    // Where it is costs a cell lookup: only when asked.
     if (fe_domain)
-      c = fe_domain->max_wave_speed(&fe_where);
+      c = fe_domain->max_wave_speed(where ? &fe_where : nullptr);
     if (particle_domain)
       {
-        const double c_efg = particle_domain->max_wave_speed(&efg_where);
+        const double c_efg =
+          particle_domain->max_wave_speed(where ? &efg_where : nullptr);
         if (c_efg > c || !fe_domain)
           {
             c        = c_efg;

@@ -170,14 +170,12 @@ namespace Spall
     const auto        &clock = integrator->clock();
     const auto        &e     = integrator->energies();
     // Largest nodal velocity and displacement parameters (they show modes
-    // that the MLS interpolant smooths away, e.g. hourglass).
-    double vmax = 0, umax = 0;
+    // that the MLS interpolant smooths away, e.g. hourglass); the velocity
+    // is the speed guard's, found when the level's energies were.
+    const double vmax = integrator->speed_now();
+    double       umax = 0;
     for (unsigned int i = 0; i < n; ++i)
-      {
-        vmax = std::max(vmax, v[i].norm());
-        umax = std::max(umax, u[i].norm());
-      }
-    vmax                 = dealii::Utilities::MPI::max(vmax, communicator);
+      umax = std::max(umax, u[i].norm());
     umax                 = dealii::Utilities::MPI::max(umax, communicator);
     const auto  *contact = model->projectile_contact();
     const double contact_energy = contact ? contact->absorbed_energy() : 0.0;

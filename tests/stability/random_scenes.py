@@ -116,7 +116,6 @@ class Scene:
         self.h = self.draw("h", float(fmt(h)))
         self.extent = extent
         n_axis = [max(4, round(e / self.h)) for e in extent]
-        self.n_axis = n_axis
         dilation = r.uniform(1.6, 2.2) if region != "mesh" else r.uniform(2.4, 2.8)
 
         add = self.lines.append
@@ -197,7 +196,6 @@ class Scene:
             centre = 0 if (self.ideal == "axisymmetric" and d == 0) else e / 2
             lower.append(centre - width / 2)
             upper.append(centre + width / 2)
-        self.zone = (lower, upper)
         self.lines += [
             "subsection Coupling",
             "  set Zone lower corner = %s" % vector(lower),
@@ -234,7 +232,6 @@ class Scene:
             self.effects["Damage"] = damage
             for effect in ("Rate effect", "Pressure function"):
                 self.effects[effect] = damage and r.random() < 0.6
-        self.model = model
         return model
 
     def loads(self, model):
@@ -266,7 +263,6 @@ class Scene:
             effects["Contact"] = True
             speed = self.draw("speed", round(math.exp(r.uniform(
                 math.log(50), math.log(2000))), 1))
-            self.speed = speed
             width = min(self.extent[:axial]) if self.ideal != "axisymmetric" \
                 else 2 * self.extent[0]
             if self.region == "cylinder":
@@ -330,7 +326,6 @@ class Scene:
         for name, on in effects.items():
             add("  set %s = %s" % (name, "true" if on else "false"))
         add("end")
-        self.kind = kind
 
     def time(self):
         r = self.rng

@@ -159,6 +159,13 @@ namespace Spall
       {
         return speed_limit_;
       }
+      /** The largest node speed of this level (v^{n+1/2}, over all ranks),
+       * as complete_energies() found it for the speed guard. Units: m/s. */
+      double
+      speed_now() const
+      {
+        return max_speed_now;
+      }
       /** The largest node speed of any level so far. Units: m/s. */
       double
       max_speed() const
