@@ -42,6 +42,11 @@ Options:
   --validate              check the scene (parameters, geometry, shape
                           functions, boundary conditions, time step) without
                           simulating or writing anything
+  --resume                continue the run from the last checkpoint in its
+                          output directory (Checkpoint/Step interval, Wall
+                          time interval), or run from the start if there is
+                          none; the scene and overrides must be the ones
+                          the checkpoint was written with
   --set "Sub/Entry=value" override an entry (repeatable), e.g.
                           --set "Time/End time=1e-4"
   --threads N             number of threads (default: all cores)
@@ -597,7 +602,7 @@ main(int argc, char **argv)
                             argc,
                             argv,
                             driver->second);
-  bool             validate = false;
+  bool             validate = false, resume = false;
   CommandArguments arguments;
   try
     {
@@ -620,6 +625,8 @@ main(int argc, char **argv)
           }
         else if (arg == "--validate")
           validate = true;
+        else if (arg == "--resume")
+          resume = true;
         else
           return false;
         return true;
@@ -649,8 +656,14 @@ main(int argc, char **argv)
   std::unique_ptr<Spall::Scene> scene;
   return exit_status(scene, [&]() {
     scene = std::make_unique<Spall::Scene>(scene_file, arguments.overrides);
+    if (validate && resume)
+      throw Spall::InputError("", "--validate and --resume exclude each other");
     const Spall::RunResult result =
-      Spall::run_scene(*scene, validate, std::cout);
+      Spall::run_scene(*scene,
+                       validate ? Spall::RunMode::validate
+                                : (resume ? Spall::RunMode::resume
+                                          : Spall::RunMode::run),
+                       std::cout);
     if (validate)
       {
         std::cout << scene->name() << ": valid\n";

@@ -51,6 +51,9 @@ set_tests_properties(benchmarks/scene_summaries PROPERTIES TIMEOUT 300)
 # The stability suite: random scenes and hard cases (label "stability").
 add_subdirectory(stability)
 
+# Checkpoint and restart (label "checkpoint").
+add_subdirectory(checkpoint)
+
 # Scene tests driven through the command line (bad input and the like).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/CMakeLists.txt)
   add_subdirectory(scenes)

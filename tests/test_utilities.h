@@ -59,7 +59,8 @@ namespace SpallTest
     const Spall::Scene     scene_(source_dir() + "/parameter_files/" + scene,
                               overrides);
     std::ostringstream     log;
-    const Spall::RunResult r = Spall::run_scene(scene_, false, log);
+    const Spall::RunResult r =
+      Spall::run_scene(scene_, Spall::RunMode::run, log);
     if (result)
       *result = r;
     return dir;

@@ -1,3 +1,4 @@
+#include <spall/checkpoint/archive.h>
 #include <spall/constraints/velocity_constraints.h>
 
 #include <Eigen/CholmodSupport>
@@ -26,6 +27,13 @@ namespace Spall
        * the ties of a 3D band (10,914 rows: 1.4 s against 4.2-9.3 s).
        */
       Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> cholesky;
+      /**
+       * C and the shift that cholesky was computed from: a checkpoint
+       * stores them, so that a resumed run factorises the same matrix and
+       * its conjugate gradients take the same iterations.
+       */
+      Eigen::SparseMatrix<double> C_factored;
+      double                      shift_factored = 0;
       /** The rows changed since cholesky was computed. */
       bool stale = false;
       /**
@@ -79,10 +87,7 @@ namespace Spall
         cholesky.cholmod().print = 0; // the failure is reported below
         for (unsigned int attempt = 0;; ++attempt)
           {
-            Eigen::SparseMatrix<double> A = CCt;
-            for (unsigned int i = 0; i < m; ++i)
-              A.coeffRef(i, i) += shift;
-            cholesky.compute(A);
+            compute_cholesky(CCt, shift);
             if (cholesky.info() == Eigen::Success)
               break;
             if (attempt == 3)
@@ -97,14 +102,86 @@ namespace Spall
               }
             shift *= 1e3;
           }
+        C_factored     = C;
+        shift_factored = shift;
+        count_work();
+        spent_work = 0;
+        stale      = false;
+        ++statistics.n_factorizations;
+      }
+
+      /** cholesky of @p CCt + @p diagonal_shift I. */
+      void
+      compute_cholesky(const Eigen::SparseMatrix<double> &CCt,
+                       const double                       diagonal_shift)
+      {
+        Eigen::SparseMatrix<double> A = CCt;
+        for (Eigen::Index i = 0; i < A.rows(); ++i)
+          A.coeffRef(i, i) += diagonal_shift;
+        cholesky.compute(A);
+      }
+
+      /** The work estimates of the factorisation just computed. */
+      void
+      count_work()
+      {
         // CHOLMOD's own counts: the flops of the factorisation and the
         // entries of L.
         const cholmod_common &common = cholesky.cholmod();
         factorization_work           = common.fl;
-        iteration_work = 4. * common.lnz + 4. * C.nonZeros() + 10. * m;
-        spent_work     = 0;
-        stale          = false;
-        ++statistics.n_factorizations;
+        iteration_work =
+          4. * common.lnz + 4. * C.nonZeros() + 10. * rows.size();
+      }
+
+      /**
+       * The solver's state into or from @p archive: the matrix last
+       * factorised is stored and factorised again on loading (the same
+       * input gives the same factor), the current C is assembled from the
+       * rows.
+       */
+      void
+      checkpoint(Checkpoint::Archive       &archive,
+                 const std::vector<Row>    &all,
+                 const std::vector<double> &inverse_mass)
+      {
+        archive.expect(rows, "the constraints of a component differ");
+        C_factored.makeCompressed();
+        Eigen::Index     n_rows = C_factored.rows(), n_cols = C_factored.cols();
+        std::vector<int> outer, inner;
+        std::vector<double> values;
+        if (!archive.loading())
+          {
+            outer.assign(C_factored.outerIndexPtr(),
+                         C_factored.outerIndexPtr() + C_factored.outerSize() +
+                           1);
+            inner.assign(C_factored.innerIndexPtr(),
+                         C_factored.innerIndexPtr() + C_factored.nonZeros());
+            values.assign(C_factored.valuePtr(),
+                          C_factored.valuePtr() + C_factored.nonZeros());
+          }
+        archive(n_rows, n_cols, outer, inner, values, shift_factored);
+        archive(stale, shift, factorization_work, iteration_work, spent_work);
+        archive(statistics);
+        if (!archive.loading())
+          return;
+        if (outer.size() != std::size_t(n_cols + 1) ||
+            inner.size() != values.size())
+          throw Checkpoint::Error("a constraint factorisation is corrupt");
+        const double saved_shift = shift;
+        assemble(all, inverse_mass);
+        shift = saved_shift;
+        C_factored =
+          Eigen::Map<const Eigen::SparseMatrix<double>>(n_rows,
+                                                        n_cols,
+                                                        values.size(),
+                                                        outer.data(),
+                                                        inner.data(),
+                                                        values.data());
+        cholesky.cholmod().print = 0;
+        compute_cholesky(C_factored * C_factored.transpose(), shift_factored);
+        if (cholesky.info() != Eigen::Success)
+          throw Checkpoint::Error(
+            "a constraint factorisation could not be restored");
       }
 
       /**
@@ -246,6 +323,31 @@ namespace Spall
       for (const auto &f : factorization)
         if (f != nullptr && f->stale)
           f->assemble(rows, inverse_mass);
+    }
+
+
+
+    template <int dim>
+    void
+    VelocityConstraints<dim>::checkpoint(Checkpoint::Archive &archive)
+    {
+      archive.section("velocity constraints");
+      std::uint64_t n = rows.size();
+      archive.expect(n, "another number of velocity constraints");
+      for (Row &row : rows)
+        archive(row.node, row.coefficient);
+      archive.expect(inverse_mass, "the lumped masses differ");
+      std::uint64_t n_components = factorization.size();
+      archive.expect(n_components, "another number of constraint systems");
+      for (unsigned int c = 0; c < factorization.size(); ++c)
+        {
+          bool present = factorization[c] != nullptr;
+          archive.expect(present, "another set of constrained components");
+          if (present)
+            factorization[c]->checkpoint(archive, rows, inverse_mass);
+        }
+      if (archive.loading())
+        collect_constrained_nodes();
     }
 
 

@@ -1,5 +1,6 @@
 #include <deal.II/base/exceptions.h>
 
+#include <spall/checkpoint/archive.h>
 #include <spall/contact/penalty_contact.h>
 
 #include <algorithm>
@@ -213,6 +214,41 @@ namespace Spall
           friction_work -= dt * friction_power;
         }
       started = true;
+    }
+
+
+
+    template <int dim>
+    void
+    PenaltyContact<dim>::checkpoint(Checkpoint::Archive &archive)
+    {
+      archive.section("contact");
+      archive(points.position, points.mass, points.anchor, points.start);
+      archive(points.node, points.coefficient);
+      // The forces of the last call at the nodes they touched: their work
+      // over the next step belongs to the next call.
+      std::uint64_t n_nodes = nodal_force.size();
+      archive(n_nodes, touched);
+      std::vector<dealii::Tensor<1, dim>> touched_force;
+      if (!archive.loading())
+        for (const index_type i : touched)
+          touched_force.push_back(nodal_force[i]);
+      archive(touched_force, n_in_contact, resultant, absorbed, friction_work);
+      archive(started, dt_penalty);
+      if (!archive.loading())
+        return;
+      if (touched_force.size() != touched.size() ||
+          points.start.size() != points.size() + 1)
+        throw Checkpoint::Error("the contact records are inconsistent");
+      nodal_force.assign(n_nodes, dealii::Tensor<1, dim>());
+      is_touched.assign(n_nodes, false);
+      for (std::size_t k = 0; k < touched.size(); ++k)
+        {
+          if (touched[k] >= n_nodes)
+            throw Checkpoint::Error("the contact records are inconsistent");
+          nodal_force[touched[k]] = touched_force[k];
+          is_touched[touched[k]]  = true;
+        }
     }
 
 

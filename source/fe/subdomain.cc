@@ -22,6 +22,7 @@
 
 
 #include <spall/base/input_error.h>
+#include <spall/checkpoint/archive.h>
 #include <spall/fe/subdomain.h>
 #include <spall/output/vtu_writer.h>
 
@@ -947,6 +948,29 @@ namespace Spall
       return sizeof(Material::Tensor2) * 2 +
              sizeof(double) *
                (impl->n_state + 1 + (impl->point_weight.empty() ? 0 : 1));
+    }
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::checkpoint(Checkpoint::Archive &archive)
+    {
+      archive.section("finite elements");
+      Implementation &d = *impl;
+      // The layout of the quadrature data: the same mesh, partition and
+      // cell batches as the run that wrote them.
+      archive.expect(d.cell_of_lane,
+                     "its FE cell batches differ: another mesh, MPI "
+                     "partition or --threads (MatrixFree batches the cells "
+                     "by the thread count); resume with the same --threads");
+      archive.expect(d.n_q, "another FE quadrature");
+      archive.expect(d.n_state, "another number of material state variables");
+      archive(d.F, d.P, d.state);
+      if (archive.loading() &&
+          (d.F.size() != d.P.size() ||
+           d.state.size() != d.F.size() * std::size_t(d.n_state)))
+        throw Checkpoint::Error("the FE quadrature data are inconsistent");
     }
 
 

@@ -1,6 +1,7 @@
 #include <deal.II/base/symmetric_tensor.h>
 
 #include <spall/base/input_error.h>
+#include <spall/checkpoint/archive.h>
 #include <spall/fracture/cracking_particles.h>
 
 #include <algorithm>
@@ -350,6 +351,22 @@ namespace Spall
       if (!rows.empty())
         particles.rebuild_rows(rows, visibility());
       return rows;
+    }
+
+
+
+    template <int dim>
+    void
+    CrackingParticles<dim>::checkpoint(Checkpoint::Archive &archive)
+    {
+      archive.section("cracks");
+      std::uint64_t n = cracked.size(), n_bins = bins.size();
+      archive.expect(n, "another number of particles");
+      archive.expect(n_bins, "another crack grid");
+      archive(crack_list, n_rebuilt, cracked, newly_released, bins);
+      if (archive.loading() && (cracked.size() != n || bins.size() != n_bins ||
+                                n_rebuilt > crack_list.size()))
+        throw Checkpoint::Error("the crack records are inconsistent");
     }
 
 

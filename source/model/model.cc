@@ -7,6 +7,7 @@
 
 #include <spall/base/input_error.h>
 #include <spall/base/point_string.h>
+#include <spall/checkpoint/archive.h>
 #include <spall/coupling/ties.h>
 #include <spall/efg/lattice_particles.h>
 #include <spall/mesh/triangulation.h>
@@ -1130,6 +1131,30 @@ namespace Spall
     s << "; volume " << total_volume() << " m^3, "
       << velocity_constraints.n_constraints() << " velocity constraints";
     return s.str();
+  }
+
+
+
+  template <int dim>
+  void
+  Model<dim>::checkpoint(Checkpoint::Archive &archive)
+  {
+    archive.section("model");
+    std::uint64_t n = n_nodes();
+    archive.expect(n, "another number of nodes");
+    archive.expect(lumped_mass, "other lumped masses");
+    archive(displacement, velocity, time);
+    velocity_constraints.checkpoint(archive);
+    if (fe_domain)
+      fe_domain->checkpoint(archive);
+    if (particle_domain)
+      particle_domain->checkpoint(archive);
+    if (fracture)
+      fracture->checkpoint(archive);
+    if (contact)
+      contact->checkpoint(archive);
+    if (archive.loading() && (displacement.size() != n || velocity.size() != n))
+      throw Checkpoint::Error("the nodal fields are inconsistent");
   }
 
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <locale>
 #include <stdexcept>
 
@@ -48,6 +49,61 @@ namespace Spall
       : filename(filename)
       , columns(std::move(columns_))
     {
+      check_columns();
+      out.open(filename, std::ios::out | std::ios::trunc);
+      if (!out)
+        throw std::runtime_error("Could not open <" + filename +
+                                 "> for writing: " + std::strerror(errno));
+      out.imbue(std::locale::classic());
+      const std::string line = header();
+      out << line << std::flush;
+      n_bytes = line.size();
+      if (!out)
+        throw std::runtime_error("Could not write to <" + filename + ">.");
+    }
+
+
+
+    StatisticsFile::StatisticsFile(const std::string   &filename,
+                                   std::vector<Column>  columns_,
+                                   const std::uintmax_t size)
+      : filename(filename)
+      , columns(std::move(columns_))
+    {
+      check_columns();
+      namespace fs = std::filesystem;
+      std::error_code code;
+      const auto      found = fs::file_size(filename, code);
+      if (code || found < size)
+        throw std::runtime_error("Cannot continue <" + filename + ">: it is " +
+                                 (code ? "missing"
+                                       : "shorter than the checkpoint's " +
+                                           std::to_string(size) + " bytes"));
+      {
+        std::ifstream in(filename);
+        std::string   first;
+        std::getline(in, first);
+        if (first + '\n' != header())
+          throw std::runtime_error("Cannot continue <" + filename +
+                                   ">: its columns are not this run's");
+      }
+      fs::resize_file(filename, size, code);
+      if (code)
+        throw std::runtime_error("Cannot continue <" + filename +
+                                 ">: " + code.message());
+      out.open(filename, std::ios::out | std::ios::app);
+      if (!out)
+        throw std::runtime_error("Could not open <" + filename +
+                                 "> for writing: " + std::strerror(errno));
+      out.imbue(std::locale::classic());
+      n_bytes = size;
+    }
+
+
+
+    void
+    StatisticsFile::check_columns() const
+    {
       if (columns.empty())
         throw std::logic_error("StatisticsFile <" + filename +
                                ">: no columns given.");
@@ -59,20 +115,18 @@ namespace Spall
                                  "> or unit <" + column.unit +
                                  "> is empty or contains ',' or a line "
                                  "break.");
+    }
 
-      out.open(filename, std::ios::out | std::ios::trunc);
-      if (!out)
-        throw std::runtime_error("Could not open <" + filename +
-                                 "> for writing: " + std::strerror(errno));
-      out.imbue(std::locale::classic());
 
-      std::string header;
+
+    std::string
+    StatisticsFile::header() const
+    {
+      std::string line;
       for (std::size_t i = 0; i < columns.size(); ++i)
-        header += (i > 0 ? "," : "") + columns[i].name + " [" +
-                  (columns[i].unit.empty() ? "-" : columns[i].unit) + "]";
-      out << header << '\n' << std::flush;
-      if (!out)
-        throw std::runtime_error("Could not write to <" + filename + ">.");
+        line += (i > 0 ? "," : "") + columns[i].name + " [" +
+                (columns[i].unit.empty() ? "-" : columns[i].unit) + "]";
+      return line + '\n';
     }
 
 
@@ -95,6 +149,7 @@ namespace Spall
         }
       line += '\n';
       out << line << std::flush;
+      n_bytes += line.size();
       if (!out)
         throw std::runtime_error("Could not write to <" + filename +
                                  "> (disk full?)");

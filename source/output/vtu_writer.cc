@@ -1,3 +1,4 @@
+#include <spall/checkpoint/archive.h>
 #include <spall/output/atomic_file.h>
 #include <spall/output/vtu_writer.h>
 
@@ -519,6 +520,20 @@ namespace Spall
     PVDRecord::n_data_sets() const
     {
       return data_sets.size();
+    }
+
+
+
+    void
+    PVDRecord::checkpoint(Checkpoint::Archive &archive)
+    {
+      archive.section("pvd record");
+      std::uint64_t n = data_sets.size();
+      archive(n);
+      if (archive.loading())
+        data_sets.resize(n);
+      for (DataSet &d : data_sets)
+        archive(d.time, d.part, d.filename);
     }
   } // namespace Output
 } // namespace Spall

@@ -64,15 +64,19 @@ namespace Spall
                      {{"n_cracks", "-", true},
                       {"n_released", "-", true},
                       {"released_kinetic_energy", "J", false}});
-    if (const auto *contact = model->projectile_contact())
+    const auto *contact = model->projectile_contact();
+    if (contact)
+      columns.insert(columns.end(),
+                     {{"projectile_position", "m", false},
+                      {"projectile_velocity", "m/s", false},
+                      {"contact_force", "N", false},
+                      {"contact_energy", "J", false},
+                      {"friction_dissipation", "J", false},
+                      {"n_contacts", "-", true}});
+    // A resumed run has its impact record from the checkpoint (fracture
+    // moves the target points, so their extent now is not the initial).
+    if (contact && resumed_from < 0)
       {
-        columns.insert(columns.end(),
-                       {{"projectile_position", "m", false},
-                        {"projectile_velocity", "m/s", false},
-                        {"contact_force", "N", false},
-                        {"contact_energy", "J", false},
-                        {"friction_dissipation", "J", false},
-                        {"n_contacts", "-", true}});
         // Penetration and perforation are measured along the initial
         // direction of flight, from the target's extent along it.
         const auto  &projectile = contact->projectile();
@@ -88,10 +92,21 @@ namespace Spall
             impact.back  = std::max(impact.back, x * impact.direction);
           }
       }
+    // A resumed run continues the tables where its checkpoint left them.
+    const auto open_table =
+      [&](const std::string                                 &name,
+          const std::vector<Output::StatisticsFile::Column> &table_columns,
+          const std::uintmax_t                               size) {
+        const std::string file = directory + "/" + name;
+        return resumed_from >= 0
+                 ? std::make_unique<Output::StatisticsFile>(file,
+                                                            table_columns,
+                                                            size)
+                 : std::make_unique<Output::StatisticsFile>(file,
+                                                            table_columns);
+      };
     if (root)
-      statistics =
-        std::make_unique<Output::StatisticsFile>(directory + "/statistics.csv",
-                                                 columns);
+      statistics = open_table("statistics.csv", columns, statistics_size);
 
     if (probes->size() > 0 && root)
       {
@@ -108,11 +123,10 @@ namespace Spall
             for (const char *s : {"sxx", "syy", "szz", "sxy", "syz", "sxz"})
               probe_columns.push_back({prefix + s, "Pa", false});
           }
-        probe_file =
-          std::make_unique<Output::StatisticsFile>(directory + "/probes.csv",
-                                                   probe_columns);
+        probe_file = open_table("probes.csv", probe_columns, probe_file_size);
       }
-    next_output = 0;
+    if (resumed_from < 0)
+      next_output = 0;
   }
 
 
@@ -356,6 +370,15 @@ namespace Spall
         projectile.set("contact_energy", contact_energy);
         projectile.set("friction_dissipation", contact->friction_dissipation());
         summary.set("projectile", projectile);
+      }
+    if (checkpoints)
+      {
+        // Not a result: an interrupted and resumed run differs from an
+        // uninterrupted one here only (and in the timings).
+        Output::JsonObject record;
+        record.set("written", checkpoints->n_written());
+        record.set("resumed_from_step", resumed_from);
+        summary.set("checkpoint", record);
       }
     summary.set("energy_balance_error", e.error);
     summary.set("max_energy_balance_error", e.max_error);

@@ -50,6 +50,7 @@ namespace Spall
                        "flight; set it to 0 in a scene with "
                        "Effects/Contact = true");
     output_parameters.parse_parameters(prm, dim);
+    checkpoint_parameters.parse_parameters(prm);
     const std::string scene_directory =
       scene.name() == "<default scene>"
         ? std::string()
@@ -228,11 +229,18 @@ namespace Spall
 
   template <int dim>
   RunResult
-  Simulation<dim>::run()
+  Simulation<dim>::run(const bool resume)
   {
+    directory = output_parameters.directory;
+    if (checkpoint_parameters.enabled() || resume)
+      checkpoints =
+        std::make_unique<Checkpoint::Store>(directory, communicator);
+    const bool resumed = resume && load_checkpoint();
     start_output();
     const auto loop_start = std::chrono::steady_clock::now();
-    integrator->start();
+    last_checkpoint_time  = elapsed();
+    if (!resumed)
+      integrator->start();
     std::unique_ptr<Output::Progress> progress;
     if (!output_parameters.test_mode)
       progress =
@@ -315,6 +323,8 @@ namespace Spall
         loop.complete_step();
         if (progress)
           progress->update(clock.t, clock.step, loop.last_step());
+        if (checkpoint_due())
+          write_checkpoint();
       }
     if (progress)
       progress->finish();
@@ -356,16 +366,16 @@ namespace Spall
 
   RunResult
   run_scene(const Scene   &scene,
-            const bool     validate_only,
+            const RunMode  mode,
             std::ostream  &out,
             const MPI_Comm communicator,
             std::ostream  &warnings)
   {
     auto go = [&](auto run) -> RunResult {
       run->setup();
-      if (validate_only)
+      if (mode == RunMode::validate)
         return {"validated", "", ""};
-      return run->run();
+      return run->run(mode == RunMode::resume);
     };
     // Only rank 0 talks.
     std::ostream silent(nullptr);

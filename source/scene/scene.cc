@@ -1,6 +1,7 @@
 #include <deal.II/base/exceptions.h>
 
 #include <spall/base/effects.h>
+#include <spall/checkpoint/parameters.h>
 #include <spall/constraints/boundary_conditions.h>
 #include <spall/contact/projectile.h>
 #include <spall/coupling/conversion.h>
@@ -470,6 +471,7 @@ namespace Spall
     Constraints::BoundaryConditionParameters::declare_parameters(prm);
     Time::Parameters::declare_parameters(prm);
     Output::Parameters::declare_parameters(prm);
+    Checkpoint::Parameters::declare_parameters(prm);
     SweepParameters::declare_parameters(prm);
     StudyParameters::declare_parameters(prm);
     Stochastic::Parameters::declare_parameters(prm);
@@ -498,6 +500,39 @@ namespace Spall
   {
     dim                 = prm.get_integer("Dimension");
     discretization_name = prm.get("Discretization");
+  }
+
+
+
+  std::vector<std::string>
+  ParameterFile::entries() const
+  {
+    std::ostringstream listing;
+    prm.print_parameters(listing,
+                         dealii::ParameterHandler::ShortPRM |
+                           dealii::ParameterHandler::KeepDeclarationOrder);
+    std::vector<std::string> result, stack;
+    std::istringstream       in(listing.str());
+    std::string              line;
+    while (std::getline(in, line))
+      {
+        const std::string l = trim(line);
+        if (l.rfind("subsection ", 0) == 0)
+          stack.push_back(trim(l.substr(11)));
+        else if (l == "end" && !stack.empty())
+          stack.pop_back();
+        else if (l.rfind("set ", 0) == 0)
+          {
+            const std::size_t eq   = l.find('=');
+            const std::string path = join_path(stack);
+            result.push_back((path.empty() ? "" : path + "/") +
+                             trim(l.substr(4, eq - 4)) + " = " +
+                             (eq == std::string::npos
+                                ? std::string()
+                                : trim(l.substr(eq + 1))));
+          }
+      }
+    return result;
   }
 
 

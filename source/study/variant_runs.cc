@@ -144,7 +144,7 @@ namespace Spall
       try
         {
           run_scene(Scene(scene_file, variant_overrides(overrides, variant)),
-                    true,
+                    RunMode::validate,
                     silent,
                     options.spread ? MPI_COMM_SELF : MPI_COMM_WORLD,
                     silent);

@@ -3,6 +3,7 @@
 #include <spall/base/deterministic_sum.h>
 #include <spall/base/input_error.h>
 #include <spall/base/point_string.h>
+#include <spall/checkpoint/archive.h>
 #include <spall/time/central_difference.h>
 
 #include <tbb/blocked_range.h>
@@ -274,6 +275,21 @@ namespace Spall
           communicator);
       energy.internal_work -= 0.5 * work_int;
       energy.external_work += 0.5 * work_ext;
+    }
+
+
+
+    template <int dim>
+    void
+    CentralDifference<dim>::checkpoint(Checkpoint::Archive &archive)
+    {
+      archive.section("time integrator");
+      archive(time, energy, final_level, h, step_to, d1, d2, dt_0);
+      archive(wave_speed_0, speed_limit_, max_speed_now, max_speed_run);
+      archive(fastest_node, fastest_here, collapse, finite_time);
+      archive(finite_energy, f_int, f_ext, a, dv, constrained);
+      archive(pending_reaction_work, pending_damping_work, later, work_int);
+      archive(work_ext, stable_time_step, lambda_max);
     }
 
 

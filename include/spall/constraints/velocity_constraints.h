@@ -12,6 +12,11 @@
 
 namespace Spall
 {
+  namespace Checkpoint
+  {
+    class Archive;
+  }
+
   namespace Constraints
   {
     /**
@@ -75,6 +80,13 @@ namespace Spall
        * converge in max_iterations.
        */
       void refresh();
+
+      /**
+       * The rows (their current entries) and the solver's state into or
+       * from @p archive (Checkpoint::Archive), after initialize(): a
+       * resumed run solves exactly as the uninterrupted one.
+       */
+      void checkpoint(Checkpoint::Archive &archive);
 
       /** Work counters of the solver, for the run's summary. */
       struct SolverStatistics

@@ -11,6 +11,11 @@
 
 namespace Spall
 {
+  namespace Checkpoint
+  {
+    class Archive;
+  }
+
   namespace Contact
   {
     /**
@@ -167,6 +172,13 @@ namespace Spall
       {
         return points;
       }
+
+      /**
+       * The target points (fracture changes them), the forces of the last
+       * call and the energy records into or from @p archive
+       * (Checkpoint::Archive).
+       */
+      void checkpoint(Checkpoint::Archive &archive);
 
     private:
       const Projectile<dim> body;

@@ -23,6 +23,11 @@ namespace Spall
 {
   class InputError;
 
+  namespace Checkpoint
+  {
+    class Archive;
+  }
+
   namespace EFG
   {
     template <int dim>
@@ -281,6 +286,15 @@ namespace Spall
       CSRRows<double> shape_values_at(const std::vector<dealii::Point<dim>> &x,
                                       const std::vector<unsigned int> &owner,
                                       const Visibility &visible) const;
+
+      /**
+       * The state that a run changes into or from @p archive
+       * (Checkpoint::Archive), after setup(): the rows (cracks and
+       * re-basing change them), F, P, the material state, the releases,
+       * offsets and re-basing records. Implemented in
+       * subdomain_checkpoint.cc.
+       */
+      void checkpoint(Checkpoint::Archive &archive);
 
       /**
        * Neighbour search, MLS shape functions at the particles and on the

@@ -24,6 +24,11 @@ namespace dealii
 
 namespace Spall
 {
+  namespace Checkpoint
+  {
+    class Archive;
+  }
+
   namespace FE
   {
     /**
@@ -116,6 +121,13 @@ namespace Spall
        * internal force), summed over all ranks. Collective.
        */
       double integrate_state(const unsigned int component) const;
+
+      /**
+       * The quadrature points' F, P and material state into or from
+       * @p archive (Checkpoint::Archive), after setup(); refuses another
+       * mesh, partition or quadrature.
+       */
+      void checkpoint(Checkpoint::Archive &archive);
 
       /** Boundary ids that occur on the mesh (all ranks). */
       std::set<unsigned int> boundary_ids() const;

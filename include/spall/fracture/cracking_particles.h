@@ -14,6 +14,11 @@
 
 namespace Spall
 {
+  namespace Checkpoint
+  {
+    class Archive;
+  }
+
   /**
    * Discrete fracture of the particles (doc/theory.md §14): the cracking
    * particles method with the visibility criterion, and the release of
@@ -104,6 +109,12 @@ namespace Spall
       void add_crack(const unsigned int            i,
                      const dealii::Tensor<1, dim> &normal,
                      const double                  t);
+
+      /**
+       * The cracks and what update() keeps between calls into or from
+       * @p archive (Checkpoint::Archive).
+       */
+      void checkpoint(Checkpoint::Archive &archive);
 
       /** Whether node @p J is seen from @p x (reference configuration). */
       bool visible(const index_type J, const dealii::Point<dim> &x) const;

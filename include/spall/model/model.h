@@ -33,6 +33,11 @@ namespace dealii
 
 namespace Spall
 {
+  namespace Checkpoint
+  {
+    class Archive;
+  }
+
   /** How a scene is discretised (top-level entry "Discretization"). */
   enum class Discretization
   {
@@ -287,6 +292,14 @@ namespace Spall
 
     /** Number of MPI ranks. */
     unsigned int n_ranks() const;
+
+    /**
+     * Everything a run changes into or from @p archive
+     * (Checkpoint::Archive), after setup(): nodal displacements and
+     * velocities, the constraint rows and their solver, the subdomains'
+     * state, cracks and contact. Refuses a checkpoint of another model.
+     */
+    void checkpoint(Checkpoint::Archive &archive);
 
     /** The communicator the model lives on. */
     MPI_Comm

@@ -7,6 +7,7 @@
  * `statistics` file), as comma-separated values.
  */
 
+#include <cstdint>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -58,6 +59,25 @@ namespace Spall
        */
       StatisticsFile(const std::string &filename, std::vector<Column> columns);
 
+      /**
+       * Continue @p filename, written by an earlier run with the same
+       * @p columns, after its first @p size bytes (a resumed run: what
+       * came after its checkpoint is cut off).
+       *
+       * @throws std::runtime_error if the file is missing, shorter, or
+       * has another header.
+       */
+      StatisticsFile(const std::string   &filename,
+                     std::vector<Column>  columns,
+                     const std::uintmax_t size);
+
+      /** Bytes written to the file so far (header included). */
+      std::uintmax_t
+      size() const
+      {
+        return n_bytes;
+      }
+
       StatisticsFile(const StatisticsFile &)            = delete;
       StatisticsFile &operator=(const StatisticsFile &) = delete;
 
@@ -85,6 +105,14 @@ namespace Spall
 
       /** The open file. */
       std::ofstream out;
+
+      std::uintmax_t n_bytes = 0;
+
+      /** The header line of the columns, with its line break. */
+      std::string header() const;
+
+      /** Check the columns (the constructors' std::logic_error). */
+      void check_columns() const;
     };
   } // namespace Output
 } // namespace Spall

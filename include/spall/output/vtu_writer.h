@@ -13,6 +13,11 @@
 
 namespace Spall
 {
+  namespace Checkpoint
+  {
+    class Archive;
+  }
+
   namespace Output
   {
     /**
@@ -166,6 +171,9 @@ namespace Spall
 
       /** Number of data sets added so far. */
       std::size_t n_data_sets() const;
+
+      /** The data sets into or from @p archive (Checkpoint::Archive). */
+      void checkpoint(Checkpoint::Archive &archive);
 
     private:
       /** One `<DataSet>` entry. */

@@ -21,12 +21,27 @@ namespace Spall
     std::string output_directory;
   };
 
+  /** How run_scene() runs a scene. */
+  enum class RunMode
+  {
+    /** Build and check everything up to the first step; write nothing. */
+    validate,
+    /** From the start. */
+    run,
+    /**
+     * From the last checkpoint in the output directory (spall --resume),
+     * or from the start if there is none.
+     */
+    resume
+  };
+
   /**
    * Build and run the scene: set-up (particles, shape functions, boundary
    * conditions, stable time step), then the explicit time loop with output.
-   * With @p validate_only everything up to the first step is built and
-   * checked, but nothing is written. Input errors throw InputError (before
-   * anything is written); a run that fails during the time loop (NaN,
+   * With @p mode = RunMode::validate everything up to the first step is
+   * built and checked, but nothing is written; with RunMode::resume the
+   * loop continues from the last checkpoint. Input errors throw InputError
+   * (before anything is written); a run that fails during the time loop (NaN,
    * energy guard) returns status "failed" after writing its summary.
    *
    * The run is spread over the ranks of @p communicator (every rank of it
@@ -41,7 +56,7 @@ namespace Spall
    * is thrown as an InputError instead.
    */
   RunResult run_scene(const Scene   &scene,
-                      const bool     validate_only,
+                      const RunMode  mode,
                       std::ostream  &out,
                       const MPI_Comm communicator = MPI_COMM_WORLD,
                       std::ostream  &warnings     = std::cerr);

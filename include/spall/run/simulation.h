@@ -4,6 +4,8 @@
 #include <deal.II/base/timer.h>
 
 #include <spall/base/effects.h>
+#include <spall/checkpoint/parameters.h>
+#include <spall/checkpoint/store.h>
 #include <spall/material/interface.h>
 #include <spall/model/model.h>
 #include <spall/model/probes.h>
@@ -52,8 +54,12 @@ namespace Spall
      */
     void setup();
 
-    /** The time loop, writing output. */
-    RunResult run();
+    /**
+     * The time loop, writing output; with @p resume from the last
+     * checkpoint in the output directory, if there is one (from the start
+     * otherwise).
+     */
+    RunResult run(const bool resume = false);
 
   private:
     // Set-up, in run.cc.
@@ -95,6 +101,21 @@ namespace Spall
     /** The projectile's penetration and perforation at this level. */
     void record_impact();
 
+    // Checkpoints, in checkpoint.cc.
+    /**
+     * Load the last checkpoint of the output directory into the model,
+     * the loop and the output records; false if there is none. Throws
+     * InputError if it is of another scene or cannot be read.
+     */
+    bool load_checkpoint();
+    /** Whether the level just completed is due for a checkpoint. */
+    bool checkpoint_due();
+    /** Write the checkpoint of the level just completed (a failure is a
+     * warning: the run goes on, the last good checkpoint stays). */
+    void write_checkpoint();
+    /** The run's state into or from @p archive (all subsystems). */
+    void checkpoint(Checkpoint::Archive &archive);
+
     const Scene  &scene;
     std::ostream &out;
     std::ostream &warnings_out;
@@ -106,6 +127,7 @@ namespace Spall
     Effects                                       effects;
     Time::Parameters                              time_parameters;
     Output::Parameters                            output_parameters;
+    Checkpoint::Parameters                        checkpoint_parameters;
     ModelParameters                               model_parameters;
     std::unique_ptr<Material::Interface>          material;
     std::string                                   material_name;
@@ -133,6 +155,16 @@ namespace Spall
     unsigned int                            n_outputs   = 0;
     double                                  next_output = 0;
     std::unique_ptr<Output::StatisticsFile> statistics, probe_file;
+
+    /** The checkpoints of the run (if they are on, or it resumes). */
+    std::unique_ptr<Checkpoint::Store> checkpoints;
+    /** The step of the checkpoint the run resumed from (-1: none). */
+    long long resumed_from = -1;
+    /** Loop wall time of the last checkpoint (or the loop's start). */
+    double last_checkpoint_time = 0;
+    /** Sizes of statistics.csv and probes.csv at the checkpoint loaded,
+     * which the resumed run continues (0: a fresh run). */
+    std::uintmax_t statistics_size = 0, probe_file_size = 0;
 
     /** What the projectile did (with a projectile only). */
     struct ImpactRecord

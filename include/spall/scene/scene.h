@@ -93,6 +93,13 @@ namespace Spall
     /** Format @p error as "location: entry: message". */
     std::string describe(const InputError &error) const;
 
+    /**
+     * Every entry as "Subsection/Entry = value", defaults included, in
+     * declaration order: what the run is, whatever file and overrides
+     * said it (a checkpoint compares them with the resuming run's).
+     */
+    std::vector<std::string> entries() const;
+
     /** The parameters; subsystems parse their part from here. */
     mutable dealii::ParameterHandler prm;
 

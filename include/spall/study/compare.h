@@ -63,7 +63,7 @@ namespace Spall
    * Output::python_candidates()), `compare.png`; without one, says so on
    * @p err.
    *
-   * All three are checked first (run_scene() with validate_only). If the
+   * All three are checked first (run_scene() with RunMode::validate). If the
    * scene cannot be parsed, @p overrides set Discretization (compare sets
    * it), or no discretisation is valid, throws
    * InputError before anything is written, its message already located

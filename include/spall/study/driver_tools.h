@@ -108,7 +108,7 @@ namespace Spall
       RunResult result{"failed", "", directory};
       try
         {
-          result                  = run_scene(scene, false, out, communicator);
+          result = run_scene(scene, RunMode::run, out, communicator);
           result.output_directory = directory;
         }
       catch (const InputError &e)

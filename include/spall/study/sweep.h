@@ -90,7 +90,7 @@ namespace Spall
      * Under mpirun with K ranks, rank r runs the velocities r, r + K, ...,
      * each on MPI_COMM_SELF, and rank 0 writes the tables once all are
      * done. Before anything runs or is written, the scene is checked
-     * (run_scene() with validate_only, for the first velocity), and so is
+     * (run_scene() with RunMode::validate, for the first velocity), and so is
      * the experimental CSV file; a scene that cannot be parsed or is not
      * valid, @p overrides that set Projectile/Striking velocity, a scene
      * without velocities, without a projectile (Effects/Contact) or with a

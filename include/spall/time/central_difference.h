@@ -14,6 +14,11 @@
 
 namespace Spall
 {
+  namespace Checkpoint
+  {
+    class Archive;
+  }
+
   namespace Time
   {
     /**
@@ -88,6 +93,14 @@ namespace Spall
 
       /** Forces, accelerations and kinetic energy at t = 0. */
       void start();
+
+      /**
+       * The loop's state between two levels (after complete_step(), or
+       * after start()) into or from @p archive: clock, energies, guards,
+       * forces and accelerations. A loaded loop goes on with
+       * begin_level(), instead of start().
+       */
+      void checkpoint(Checkpoint::Archive &archive);
 
       /** Start level t^n: the step from it, the step's damping factors. */
       void begin_level();
