@@ -5,6 +5,8 @@
 #include <spall/checkpoint/archive.h>
 #include <spall/run/simulation.h>
 
+#include <tbb/global_control.h>
+
 #include <iomanip>
 #include <sstream>
 
@@ -68,6 +70,21 @@ namespace Spall
     unsigned int ranks     = model->n_ranks();
     archive.expect(dimension, "it is of another dimension");
     archive.expect(ranks, "it was written by another number of MPI ranks");
+    // The FE far field's sums (lumped masses, cell batches) follow the
+    // thread count; the particles' do not (EFG/Force blocks).
+    unsigned int threads =
+      model->fe() ? static_cast<unsigned int>(tbb::global_control::active_value(
+                      tbb::global_control::max_allowed_parallelism))
+                  : 0;
+    unsigned int saved_threads = threads;
+    archive.item(saved_threads);
+    if (archive.loading() && saved_threads != threads)
+      throw Checkpoint::Error(
+        "the checkpoint in " + checkpoints->folder() + " was written with " +
+        std::to_string(saved_threads) + " threads, this run has " +
+        std::to_string(threads) + ": resume with --threads " +
+        std::to_string(saved_threads) +
+        " (the FE far field's sums follow the thread count)");
     const std::string now   = joined(run_entries(scene));
     std::string       saved = now;
     archive.item(saved);

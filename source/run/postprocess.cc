@@ -284,6 +284,11 @@ namespace Spall
     summary.set("n_particles", model->n_particles());
     summary.set("n_fe_cells",
                 static_cast<unsigned long long>(model->n_fe_cells()));
+    // Vector Q1: dim DoFs per FE vertex, over all ranks (DoF-steps per
+    // second = n_fe_dofs n_steps / the step loop's time).
+    summary.set("n_fe_dofs",
+                static_cast<unsigned long long>(
+                  model->fe() ? dim * model->fe()->n_global_nodes() : 0));
     summary.set("n_band_cells", model->n_band_cells());
     summary.set("n_constraints",
                 static_cast<unsigned int>(dealii::Utilities::MPI::sum(

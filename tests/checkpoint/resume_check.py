@@ -243,6 +243,11 @@ def errors(args):
             "Safety factor" not in changed.stderr:
         case.fail("a changed scene was not refused by name:\n" +
                   changed.stderr[-1000:])
+    # Another thread count (the scene has an FE part) is refused.
+    threads = case.run("fresh", ["--resume", "--threads", "2"], expect=1)
+    if "resume with --threads 1" not in threads.stderr:
+        case.fail("another thread count was not refused:\n" +
+                  threads.stderr[-1000:])
     # A corrupt checkpoint: one byte flipped in the middle.
     last = case.last_step("fresh")
     folder = case.path("fresh", "checkpoint", f"step-{last:09d}")
@@ -269,7 +274,7 @@ def errors(args):
             "corrupt" not in truncated.stderr:
         case.fail("a truncated checkpoint was not refused as such:\n" +
                   truncated.stderr[-1000:])
-    for r in (changed, corrupt, truncated):
+    for r in (changed, threads, corrupt, truncated):
         print("\n".join(line for line in r.stderr.splitlines()
                         if line.startswith("spall: error")))
     return case.finish("errors")

@@ -1124,3 +1124,14 @@ add_test(NAME cli/efg_result_independent_of_cores
 set_tests_properties(cli/efg_result_independent_of_cores PROPERTIES
   LABELS cli TIMEOUT 300
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# summary.json counts the FE degrees of freedom: the wave bar as fe is
+# 100 x 4 x 4 cells of 1 cm, 101 x 5 x 5 = 2,525 vertices, 3 DoFs each;
+# as efg it has none.
+spall_cli_test(n_fe_dofs
+  --file-matches fe/summary.json [=["n_fe_dofs": 7575,]=]
+  --file-matches efg/summary.json [=["n_fe_dofs": 0,]=]
+  -- bash -c [=[for d in fe efg
+do "$0" "$1" --set "Discretization=$d" --set "Time/End time=1e-5" --set "Output/Output directory=$d" --set "Output/Test mode=true" --set "Output/Write particles=false" --set "Output/Write FE mesh=false" || exit
+done]=]
+  ${BIN} ${CMAKE_SOURCE_DIR}/parameter_files/wave-bar-efg.prm)
