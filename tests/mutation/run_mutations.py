@@ -83,6 +83,14 @@ FAULTS = [
      '"%.9e", value);',
      '"%.3e", value);',
      "statistics/probes CSV written with 4 digits instead of 10"),
+    ("checkpoint-solver-work", "source/constraints/velocity_constraints.cc",
+     "archive(stale, shift, factorization_work, iteration_work, spent_work);",
+     "archive(stale, shift, factorization_work, iteration_work);",
+     "checkpoint: the constraint solver's work since its factorisation lost"),
+    ("checkpoint-contact-forces", "source/contact/penalty_contact.cc",
+     "nodal_force[touched[k]] = touched_force[k];",
+     "nodal_force[touched[k]] = 0.5 * touched_force[k];",
+     "checkpoint: the contact forces of the last step restored halved"),
 ]
 
 
