@@ -54,6 +54,12 @@ add_subdirectory(stability)
 # Checkpoint and restart (label "checkpoint").
 add_subdirectory(checkpoint)
 
+# A random field of a material parameter in a coupled scene (issue 11).
+add_test(NAME stochastic/random_field_scene
+  COMMAND ${SPALL_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/stochastic/random_field_scene.py
+          $<TARGET_FILE:spall-bin> ${CMAKE_SOURCE_DIR} random_field_scene)
+set_tests_properties(stochastic/random_field_scene PROPERTIES TIMEOUT 120)
+
 # Scene tests driven through the command line (bad input and the like).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/CMakeLists.txt)
   add_subdirectory(scenes)

@@ -1083,6 +1083,24 @@ namespace Spall
 
 
     template <int dim>
+    void
+    Subdomain<dim>::set_state_variable(
+      const unsigned int                                       component,
+      const std::function<double(const dealii::Point<dim> &)> &value)
+    {
+      AssertIndexRange(component, n_state);
+      tbb::parallel_for(tbb::blocked_range<unsigned int>(0, n_particles(), 64),
+                        [&](const tbb::blocked_range<unsigned int> &range) {
+                          for (unsigned int i = range.begin(); i < range.end();
+                               ++i)
+                            state[std::size_t(i) * n_state + component] =
+                              value(cloud.position[i]);
+                        });
+    }
+
+
+
+    template <int dim>
     double
     Subdomain<dim>::max_wave_speed(dealii::Point<dim> *where) const
     {

@@ -954,6 +954,35 @@ namespace Spall
 
     template <int dim>
     void
+    Subdomain<dim>::set_state_variable(
+      const unsigned int                               component,
+      const std::function<double(const Point<dim> &)> &value)
+    {
+      Implementation &d = *impl;
+      AssertIndexRange(component, d.n_state);
+      const unsigned int                   L = d.n_lanes;
+      FEEvaluation<dim, 1, 2, dim, double> phi(d.matrix_free);
+      for (unsigned int b = 0; b < d.matrix_free.n_cell_batches(); ++b)
+        {
+          phi.reinit(b);
+          const unsigned int n_filled =
+            d.matrix_free.n_active_entries_per_cell_batch(b);
+          for (unsigned int q = 0; q < d.n_q; ++q)
+            for (unsigned int l = 0; l < n_filled; ++l)
+              {
+                Point<dim> x;
+                for (unsigned int c = 0; c < dim; ++c)
+                  x[c] = phi.quadrature_point(q)[c][l];
+                const std::size_t p = (std::size_t(b) * d.n_q + q) * L + l;
+                d.state[p * d.n_state + component] = value(x);
+              }
+        }
+    }
+
+
+
+    template <int dim>
+    void
     Subdomain<dim>::checkpoint(Checkpoint::Archive &archive)
     {
       archive.section("finite elements");

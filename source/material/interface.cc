@@ -34,22 +34,6 @@ namespace Spall
         return models;
       }
 
-      /**
-       * Subsection of "Material" that holds the parameters of model @p name:
-       * the name with its first letter capitalised, as every other
-       * subsection of the parameter file ("linear elastic" -> "Linear
-       * elastic", "neo-Hookean" -> "Neo-Hookean").
-       */
-      std::string
-      subsection_name(const std::string &name)
-      {
-        std::string subsection = name;
-        if (!subsection.empty())
-          subsection[0] = static_cast<char>(
-            std::toupper(static_cast<unsigned char>(subsection[0])));
-        return subsection;
-      }
-
       /** "'a', 'b'" or @p if_empty. */
       std::string
       quoted_list(const std::vector<std::string> &names,
@@ -87,6 +71,18 @@ namespace Spall
 
       const std::string default_model_name = "linear elastic";
     } // namespace
+
+
+
+    std::string
+    model_subsection(const std::string &name)
+    {
+      std::string subsection = name;
+      if (!subsection.empty())
+        subsection[0] = static_cast<char>(
+          std::toupper(static_cast<unsigned char>(subsection[0])));
+      return subsection;
+    }
 
 
 
@@ -151,7 +147,7 @@ namespace Spall
                         help);
       for (const std::string &name : names)
         {
-          SubsectionScope model(prm, subsection_name(name));
+          SubsectionScope model(prm, model_subsection(name));
           registry().at(name).declare(prm);
         }
     }
@@ -199,7 +195,7 @@ namespace Spall
 
       model->set_effects(effects);
 
-      const std::string subsection = subsection_name(name);
+      const std::string subsection = model_subsection(name);
       SubsectionScope   material(prm, "Material");
       SubsectionScope   model_scope(prm, subsection);
       // A model names the entry it refuses relative to its subsection, and
@@ -227,7 +223,7 @@ namespace Spall
     Warnings
     plausibility_warnings(const Interface &model, const std::string &name)
     {
-      const std::string path = "Material/" + subsection_name(name) + "/";
+      const std::string path = "Material/" + model_subsection(name) + "/";
       Warnings          warnings;
       for (const InputError &w : model.plausibility_warnings())
         warnings.emplace_back(path + w.entry(), w.what());
@@ -247,6 +243,21 @@ namespace Spall
       for (unsigned int d = 0; d < 3; ++d)
         identity[d][d] = 1.;
       return wave_speed(identity, state.data());
+    }
+
+
+
+    unsigned int
+    Interface::vary_per_point(const std::string &name)
+    {
+      const auto  allowed = point_parameters();
+      std::string list;
+      for (const auto &a : allowed)
+        list += (list.empty() ? "'" : ", '") + a + "'";
+      throw InputError(name,
+                       "this material model takes no parameter per point" +
+                         (list.empty() ? std::string(" (with these effects)")
+                                       : ": it can vary " + list));
     }
   } // namespace Material
 } // namespace Spall

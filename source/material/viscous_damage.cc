@@ -500,9 +500,17 @@ namespace Spall
 
 
     unsigned int
-    ViscousDamage::n_state_variables() const
+    ViscousDamage::n_damage_variables() const
     {
       return damage_on ? (rate_on ? 4 : 3) : 0;
+    }
+
+
+
+    unsigned int
+    ViscousDamage::n_state_variables() const
+    {
+      return n_damage_variables() + (strength_index >= 0 ? 1 : 0);
     }
 
 
@@ -510,7 +518,36 @@ namespace Spall
     int
     ViscousDamage::dissipated_energy_index() const
     {
-      return damage_on ? static_cast<int>(n_state_variables()) - 1 : -1;
+      return damage_on ? static_cast<int>(n_damage_variables()) - 1 : -1;
+    }
+
+
+
+    std::vector<std::string>
+    ViscousDamage::point_parameters() const
+    {
+      if (!damage_on)
+        return {};
+      return {tensile_entry};
+    }
+
+
+
+    unsigned int
+    ViscousDamage::vary_per_point(const std::string &name)
+    {
+      if (name != tensile_entry)
+        throw InputError(name,
+                         std::string("the ") + model_name +
+                           " model takes only '" + tensile_entry +
+                           "' per point");
+      if (!damage_on)
+        throw InputError(name,
+                         "with Effects/Damage = false the tensile strength "
+                         "changes nothing, so a random field of it would "
+                         "not either; turn damage on");
+      strength_index = n_damage_variables();
+      return strength_index;
     }
 
 
@@ -525,6 +562,8 @@ namespace Spall
         names.emplace_back("damage delay");
       if (damage_on)
         names.emplace_back("dissipated energy");
+      if (strength_index >= 0)
+        names.emplace_back("tensile strength");
       return names;
     }
 
@@ -534,6 +573,8 @@ namespace Spall
     ViscousDamage::initialize_state(double *state) const
     {
       std::fill(state, state + n_state_variables(), 0.);
+      if (strength_index >= 0)
+        state[strength_index] = params.tensile_strength;
     }
 
 
@@ -578,13 +619,20 @@ namespace Spall
     double
     ViscousDamage::softening_strain(const double h) const
     {
+      return softening_strain(h, params.tensile_strength);
+    }
+
+
+
+    double
+    ViscousDamage::softening_strain(const double h, const double ft) const
+    {
       // Uniaxial tension, in axial strain (kappa = kappa_t eps): the
       // energy per unit volume dissipated to complete failure is
       //   exponential stress: ft e0/2 + ft e_d Gamma(1 + 1/g),
       //   seed:               E [e0^2/2 + e0 e_d Gamma(1 + 1/g)
       //                           + e_d^2 Gamma(2/g)/g],
       // with e0 = ft/E here; it must equal G_f/h.
-      const double ft     = params.tensile_strength;
       const double E      = params.youngs_modulus;
       const double e0_eps = ft / E;
       const double excess = params.fracture_energy / h - 0.5 * ft * e0_eps;
@@ -595,7 +643,8 @@ namespace Spall
                   << ": the characteristic length h = " << h
                   << " m of a damaging point is at or beyond the snap-back "
                      "limit 2 E G_f/ft^2 = "
-                  << snap_back_length() << " m: it cannot dissipate only G_f = "
+                  << 2. * E * params.fracture_energy / (ft * ft)
+                  << " m: it cannot dissipate only G_f = "
                   << params.fracture_energy
                   << " J/m^2 (refine the discretisation).";
           throw std::runtime_error(message.str());
@@ -651,15 +700,18 @@ namespace Spall
 
 
     double
-    ViscousDamage::static_damage(const double kappa_max, const double e_d) const
+    ViscousDamage::static_damage(const double kappa_max,
+                                 const double e_d,
+                                 const double threshold) const
     {
-      if (!(kappa_max > e0))
+      if (!(kappa_max > threshold))
         return 0.;
-      const double x = (kappa_max - e0) / e_d;
+      const double x = (kappa_max - threshold) / e_d;
       const double p = params.g == 1. ? x : std::pow(x, params.g);
       const double f = std::exp(-p);
-      return law == SofteningLaw::exponential_stress ? 1. - (e0 / kappa_max) * f
-                                                     : 1. - f;
+      return law == SofteningLaw::exponential_stress
+               ? 1. - (threshold / kappa_max) * f
+               : 1. - f;
     }
 
 
@@ -685,10 +737,11 @@ namespace Spall
           return;
         }
 
-      const double       two_mu  = 2. * mu;
-      const unsigned int n_state = n_state_variables();
-      const unsigned int w_index = n_state - 1;
-      constexpr double   D_max   = 1. - residual_stiffness;
+      const double       two_mu       = 2. * mu;
+      const unsigned int n_state      = n_state_variables();
+      const unsigned int w_index      = n_damage_variables() - 1;
+      const bool         own_strength = strength_index >= 0;
+      constexpr double   D_max        = 1. - residual_stiffness;
 
       // Exact integration factors of dq/dt = dD_S/dt - q/t_c over the step,
       // dD_S/dt = Delta D_S/dt constant: q_{n+1} = decay q_n + gain Delta D_S
@@ -727,8 +780,15 @@ namespace Spall
           const double kappa_old = state[0];
           const double kappa_max = std::max(kappa_old, equivalent_strain(eps));
 
+          // A random field gives each point its own strength, and with it
+          // its own threshold and softening strain.
+          const double ft_q =
+            own_strength ? state[strength_index] : params.tensile_strength;
+          const double e0_q =
+            own_strength ? kappa_t * ft_q / params.youngs_modulus : e0;
+
           double D = state[1];
-          if (kappa_max > e0)
+          if (kappa_max > e0_q)
             {
               double h;
               if (batch.characteristic_length != nullptr)
@@ -741,13 +801,15 @@ namespace Spall
                   ": a point starts to damage, the caller passes no "
                   "characteristic length and this entry is not set; set it "
                   "to the element size (Units: m).");
-              const double e_d     = softening_strain(h);
-              const double D_S     = static_damage(kappa_max, e_d);
+              const double e_d     = softening_strain(h, ft_q);
+              const double D_S     = static_damage(kappa_max, e_d, e0_q);
               double       D_trial = D_S;
               if (rate_on)
                 {
                   const double delta =
-                    D_S - (kappa_old > e0 ? static_damage(kappa_old, e_d) : 0.);
+                    D_S - (kappa_old > e0_q
+                             ? static_damage(kappa_old, e_d, e0_q)
+                             : 0.);
                   state[2] = decay * state[2] + gain * delta;
                   D_trial  = D_S - state[2];
                 }

@@ -1137,6 +1137,20 @@ namespace Spall
 
   template <int dim>
   void
+  Model<dim>::set_state_variable(
+    const unsigned int                                       component,
+    const std::function<double(const dealii::Point<dim> &)> &value)
+  {
+    if (fe_domain)
+      fe_domain->set_state_variable(component, value);
+    if (particle_domain)
+      particle_domain->set_state_variable(component, value);
+  }
+
+
+
+  template <int dim>
+  void
   Model<dim>::checkpoint(Checkpoint::Archive &archive)
   {
     archive.section("model");

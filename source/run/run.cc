@@ -75,6 +75,35 @@ namespace Spall
     if (effects.gravity)
       for (unsigned int d = 0; d < dim; ++d)
         gravity[d] = effects.gravity_acceleration[d];
+
+    // Random fields: the material keeps each as a state variable (before
+    // any state is allocated); create_model() fills them.
+    stochastic.parse_parameters(prm);
+    field_state.clear();
+    if (stochastic.field_sample >= 0)
+      for (std::size_t j = 0; j < stochastic.fields.size(); ++j)
+        {
+          const std::string &entry = stochastic.fields[j].entry;
+          const std::string  prefix =
+            "Material/" + Material::model_subsection(material_name) + "/";
+          const std::string which =
+            "field " + std::to_string(j + 1) + " '" + entry + "': ";
+          if (entry.rfind(prefix, 0) != 0)
+            throw InputError("Stochastic/Random fields",
+                             which +
+                               "not an entry of the material model in "
+                               "use (" +
+                               prefix + "...)");
+          try
+            {
+              field_state.push_back(
+                material->vary_per_point(entry.substr(prefix.size())));
+            }
+          catch (const InputError &e)
+            {
+              throw InputError("Stochastic/Random fields", which + e.what());
+            }
+        }
   }
 
 
@@ -96,6 +125,30 @@ namespace Spall
         for (unsigned int d = 0; d < dim; ++d)
           p[d] = x[d];
         points.push_back(p);
+      }
+    for (std::size_t j = 0; j < field_state.size(); ++j)
+      {
+        dealii::TimerOutput::Scope         scope(timer, "random fields");
+        const auto                        &f = stochastic.fields[j];
+        const Stochastic::RandomField<dim> field(f.distribution,
+                                                 f.length,
+                                                 stochastic.correlation,
+                                                 stochastic.seed,
+                                                 stochastic.field_sample,
+                                                 j);
+        model->set_state_variable(field_state[j],
+                                  [&](const dealii::Point<dim> &x) {
+                                    return field.value(x);
+                                  });
+        std::ostringstream line;
+        line << std::setprecision(4) << "  random field " << f.entry << ": "
+             << f.distribution.description() << ", correlation length "
+             << f.length << " m ("
+             << (stochastic.correlation == Stochastic::Correlation::exponential
+                   ? "exponential"
+                   : "gaussian")
+             << "), realisation of sample " << stochastic.field_sample;
+        out << line.str() << "\n";
       }
     probes = std::make_unique<Probes<dim>>(*model, points);
     model->release_setup_data();

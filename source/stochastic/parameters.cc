@@ -4,6 +4,7 @@
 #include <spall/stochastic/parameters.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace Spall
 {
@@ -28,6 +29,34 @@ namespace Spall
           "weibull(scale, shape); truncated(distribution, lo, hi). Empty: "
           "none (spall ensemble refuses such a scene; a normal run ignores "
           "this subsection).");
+        prm.declare_entry(
+          "Random fields",
+          "",
+          dealii::Patterns::Anything(),
+          "Material parameters that vary in space, separated by ';': "
+          "'Material/<Model name>/<Entry>: distribution, correlation "
+          "length', e.g. 'Material/Viscous damage/Tensile strength: "
+          "lognormal(3.53e6, 0.18), 0.02'. Each particle and FE quadrature "
+          "point gets the value of one realisation at its reference position "
+          "(Units: the entry's; the length in m). Applied only with Field "
+          "sample >= 0, which spall ensemble sets for each sample; the "
+          "material must take the entry per point (the viscous damage "
+          "model: Tensile strength, with damage on). Empty: none.");
+        prm.declare_entry("Correlation function",
+                          "exponential",
+                          dealii::Patterns::Selection("exponential|gaussian"),
+                          "The random fields' correlation at distance r: "
+                          "exponential exp(-r/l) or gaussian exp(-(r/l)^2), "
+                          "l the field's correlation length (of the "
+                          "underlying Gaussian field).");
+        prm.declare_entry(
+          "Field sample",
+          "-1",
+          dealii::Patterns::Integer(-1),
+          "The realisation of the random fields a run applies: that of "
+          "sample i of the ensemble (a function of Seed and i only); -1: "
+          "none, the scene as written. spall ensemble sets it for each "
+          "sample. Dimensionless.");
         prm.declare_entry("Number of samples",
                           "32",
                           dealii::Patterns::Integer(1, 100000),
@@ -72,14 +101,17 @@ namespace Spall
     Parameters::parse_parameters(dealii::ParameterHandler &prm)
     {
       prm.enter_subsection("Stochastic");
-      const std::string list = prm.get("Parameters");
-      n_samples              = prm.get_integer("Number of samples");
-      seed                   = std::stoull(prm.get("Seed"));
-      sampling               = prm.get("Sampling") == "latin hypercube"
-                                 ? Sampling::latin_hypercube
-                                 : Sampling::monte_carlo;
-      deterministic_run      = prm.get_bool("Deterministic run");
-      run_limit              = prm.get_integer("Run limit");
+      const std::string list       = prm.get("Parameters");
+      const std::string field_list = prm.get("Random fields");
+      correlation       = parse_correlation(prm.get("Correlation function"));
+      field_sample      = prm.get_integer("Field sample");
+      n_samples         = prm.get_integer("Number of samples");
+      seed              = std::stoull(prm.get("Seed"));
+      sampling          = prm.get("Sampling") == "latin hypercube"
+                            ? Sampling::latin_hypercube
+                            : Sampling::monte_carlo;
+      deterministic_run = prm.get_bool("Deterministic run");
+      run_limit         = prm.get_integer("Run limit");
       prm.leave_subsection();
 
       const std::string where = "Stochastic/Parameters";
@@ -124,6 +156,70 @@ namespace Spall
             {
               throw InputError(where, which + ": " + e.what());
             }
+        }
+
+      fields.clear();
+      number                        = 0;
+      const std::string field_where = "Stochastic/Random fields";
+      for (const std::string &item :
+           dealii::Utilities::split_string_list(field_list, ';'))
+        {
+          ++number;
+          if (item.empty())
+            continue;
+          const std::string which =
+            "field " + std::to_string(number) + " '" + item + "'";
+          const auto colon = item.find(':');
+          const auto close = item.rfind(')');
+          const auto comma = close == std::string::npos ? std::string::npos
+                                                        : item.find(',', close);
+          if (colon == std::string::npos || comma == std::string::npos)
+            throw InputError(field_where,
+                             which +
+                               ": expected 'Material/<Model name>/<Entry>: "
+                               "distribution, correlation length', e.g. "
+                               "'Material/Viscous damage/Tensile strength: "
+                               "lognormal(3.53e6, 0.18), 0.02'");
+          std::string path;
+          for (const std::string &part :
+               dealii::Utilities::split_string_list(item.substr(0, colon), '/'))
+            path += (path.empty() ? "" : "/") + part;
+          if (std::find_if(fields.begin(),
+                           fields.end(),
+                           [&](const FieldEntry &e) {
+                             return e.entry == path;
+                           }) != fields.end())
+            throw InputError(field_where,
+                             which + ": '" + path +
+                               "' is given twice; give each entry once");
+          FieldEntry field;
+          field.entry = path;
+          try
+            {
+              field.distribution =
+                Distribution::parse(item.substr(colon + 1, comma - colon - 1));
+            }
+          catch (const InputError &e)
+            {
+              throw InputError(field_where, which + ": " + e.what());
+            }
+          const std::string length =
+            dealii::Utilities::trim(item.substr(comma + 1));
+          std::size_t used = 0;
+          try
+            {
+              field.length = std::stod(length, &used);
+            }
+          catch (...)
+            {
+              used = 0;
+            }
+          if (used == 0 || used != length.size() ||
+              !std::isfinite(field.length) || !(field.length > 0))
+            throw InputError(field_where,
+                             which + ": the correlation length '" + length +
+                               "' is not a number > 0 (Units: m)");
+          fields.push_back(field);
         }
     }
 

@@ -208,12 +208,24 @@ namespace Spall
         }
       const std::string parent = parent_output_directory(base);
       const std::string list   = "Stochastic/Parameters";
-      if (stochastic.entries.empty())
+      if (stochastic.entries.empty() && stochastic.fields.empty())
         throw InputError("",
                          base.location(list) + ": " + list +
                            ": spall ensemble needs the entries to sample: "
                            "set Stochastic/Parameters = Sub/Entry: "
-                           "distribution; ... in the scene or with --set");
+                           "distribution; ... (or Stochastic/Random fields) "
+                           "in the scene or with --set");
+      if (!stochastic.fields.empty())
+        {
+          refuse_override(overrides,
+                          "Stochastic/Field sample",
+                          "spall ensemble sets it for each sample (the "
+                          "realisation of Stochastic/Random fields); drop "
+                          "this --set");
+          set_by_driver["Stochastic/Field sample"] =
+            "spall ensemble (the sample's realisation of "
+            "Stochastic/Random fields)";
+        }
       const std::vector<double> &velocities = sweep.striking_velocities;
       if (!velocities.empty())
         {
@@ -309,6 +321,10 @@ namespace Spall
               for (std::size_t j = 0; j < stochastic.entries.size(); ++j)
                 set.push_back(stochastic.entries[j].entry + "=" +
                               exact_text(samples[i][j]));
+              // The fields' realisation of sample i (a function of the
+              // seed and i only, as the scalars are).
+              if (!stochastic.fields.empty())
+                set.push_back("Stochastic/Field sample=" + std::to_string(i));
               variants.push_back(
                 {"sample " + std::to_string(i) + at,
                  set,

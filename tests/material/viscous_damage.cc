@@ -1209,3 +1209,91 @@ TEST(ViscousDamage, RegisteredWithItsEffects)
               ->dissipated_energy_index(),
             -1);
 }
+
+
+
+namespace
+{
+  /**
+   * Damage and axial stress of one point of @p model along uniaxial strain
+   * to 10 times the tensile threshold of @p ft_reference (h = 5 mm), with
+   * the per-point strength, if the model keeps one, set to @p ft_point.
+   */
+  std::vector<double>
+  uniaxial_strain_history(const ViscousDamage &model,
+                          const double         ft_reference,
+                          const double         ft_point)
+  {
+    const unsigned int  n = model.n_state_variables();
+    std::vector<double> state(n);
+    model.initialize_state(state.data());
+    const auto names = model.state_variable_names();
+    for (unsigned int k = 0; k < n; ++k)
+      if (names[k] == "tensile strength")
+        state[k] = ft_point;
+    const double e0 = ft_reference / model.parameters().youngs_modulus;
+    const double h  = 0.005;
+    Tensor2      F_old;
+    for (unsigned int d = 0; d < 3; ++d)
+      F_old[d][d] = 1;
+    std::vector<double> history;
+    for (unsigned int step = 1; step <= 400; ++step)
+      {
+        Tensor2 F = F_old;
+        F[0][0]   = 1 + step * e0 / 40;
+        Tensor2    P;
+        PointBatch batch;
+        batch.n                     = 1;
+        batch.F                     = &F;
+        batch.F_old                 = &F_old;
+        batch.dt                    = 1e-7;
+        batch.characteristic_length = &h;
+        batch.state                 = state.data();
+        batch.P                     = &P;
+        model.update(batch);
+        history.push_back(P[0][0]);
+        history.push_back(state[1]);
+        F_old = F;
+      }
+    return history;
+  }
+} // namespace
+
+
+
+// A random field of the tensile strength (Stochastic/Random fields): the
+// model keeps it per point. A point whose strength is the scene's behaves
+// exactly as without the field (bit for bit), and a point 30 % stronger
+// exactly as a model whose scene strength is 30 % higher (its threshold
+// and softening strain follow the point's strength).
+TEST(ViscousDamage, TensileStrengthPerPoint)
+{
+  const auto         plain = make(Preset::hanchak_48MPa, all_on);
+  const double       ft    = plain->parameters().tensile_strength;
+  auto               field = make(Preset::hanchak_48MPa, all_on);
+  const unsigned int index = field->vary_per_point("Tensile strength");
+  EXPECT_EQ(index, plain->n_state_variables());
+  EXPECT_EQ(field->n_state_variables(), plain->n_state_variables() + 1);
+  EXPECT_EQ(field->dissipated_energy_index(), plain->dissipated_energy_index());
+  EXPECT_EQ(field->state_variable_names().back(), "tensile strength");
+
+  const auto reference = uniaxial_strain_history(*plain, ft, ft);
+  EXPECT_EQ(uniaxial_strain_history(*field, ft, ft), reference);
+  // The path damages: the test compares softening, not elasticity.
+  EXPECT_GT(reference.back(), 0.5);
+
+  char line[80];
+  std::snprintf(line, sizeof line, "set Tensile strength = %.17g\n", 1.3 * ft);
+  const auto stronger = make(Preset::hanchak_48MPa, all_on, line);
+  const auto expected = uniaxial_strain_history(*stronger, ft, 1.3 * ft);
+  EXPECT_EQ(uniaxial_strain_history(*field, ft, 1.3 * ft), expected);
+  EXPECT_NE(expected, reference);
+
+  // Only the tensile strength, and only with damage on.
+  EXPECT_THROW(field->vary_per_point("Density"), Spall::InputError);
+  const auto elastic_only =
+    make(Preset::hanchak_48MPa, effects(false, false, false));
+  EXPECT_TRUE(elastic_only->point_parameters().empty());
+  EXPECT_THROW(elastic_only->vary_per_point("Tensile strength"),
+               Spall::InputError);
+}

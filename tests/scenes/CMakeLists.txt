@@ -1135,3 +1135,22 @@ spall_cli_test(n_fe_dofs
 do "$0" "$1" --set "Discretization=$d" --set "Time/End time=1e-5" --set "Output/Output directory=$d" --set "Output/Test mode=true" --set "Output/Write particles=false" --set "Output/Write FE mesh=false" || exit
 done]=]
   ${BIN} ${CMAKE_SOURCE_DIR}/parameter_files/wave-bar-efg.prm)
+
+# spall ensemble with a random field and no scalar parameter: each sample
+# runs its own realisation (Stochastic/Field sample = i, in its
+# overrides.txt), the deterministic run none, and the realisations give
+# different residual velocities (the 48 MPa axisymmetric scene at 5 mm).
+spall_cli_test(ensemble_random_field
+  --file-matches ens/v434/sample-1/overrides.txt [=[^--set "Stochastic/Field sample=1"$]=]
+  --file-matches ens/v434/sample-1/summary.json [=["status": "completed"]=]
+  -- bash -c [=["$0" ensemble --threads 1 "$1" --set "Stochastic/Parameters=" --set "Stochastic/Random fields=Material/Viscous damage/Tensile strength: lognormal(3.53e6, 0.18), 0.02" --set "Stochastic/Number of samples=2" --set "Sweep/Striking velocities=434" --set "Geometry/Mesh/Mesh size=0.005" --set "Output/Output directory=ens" --set "Output/Write particles=false" --set "Output/Write FE mesh=false" > log 2>&1 || { cat log
+exit 1
+}
+python3 - <<'PY'
+import csv
+rows = list(csv.DictReader(open("ens/samples.csv")))
+v = [float(r["residual_velocity [m/s]"]) for r in rows]
+print("Vr of the two realisations:", v)
+assert len(v) == 2 and v[0] != v[1], v
+assert "Field sample" not in open("ens/v434/deterministic/overrides.txt").read()
+PY]=] ${BIN} ${CMAKE_SOURCE_DIR}/parameter_files/hanchak-48MPa-axisymmetric-ensemble.prm)

@@ -2,7 +2,8 @@
 // against their cumulative distribution functions, Kolmogorov-Smirnov at
 // the 1 % level on 1,000 Monte Carlo draws per distribution (and a shifted
 // reference that the same test must reject), the Latin hypercube's strata,
-// sample i a function of (seed, i) only, and the refusals of bad input.
+// sample i a function of (seed, i) only, and the refusals of bad input;
+// the random fields' correlation length and one-point distribution.
 #include <gtest/gtest.h>
 
 #include <deal.II/base/parameter_handler.h>
@@ -10,11 +11,13 @@
 #include <spall/base/input_error.h>
 #include <spall/stochastic/distribution.h>
 #include <spall/stochastic/parameters.h>
+#include <spall/stochastic/random_field.h>
 #include <spall/stochastic/sampler.h>
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -304,4 +307,127 @@ TEST(Sampler, ParametersParsedAndRefused)
             << list << ": " << e.what();
         }
     }
+}
+
+
+
+namespace
+{
+  using Spall::Stochastic::Correlation;
+  using Spall::Stochastic::RandomField;
+
+  /**
+   * The correlation length that a field's samples show: for each of
+   * @p n_samples realisations, @p n_pairs pairs of points a distance r apart
+   * (random places and directions in a box of 200 lengths) give the
+   * correlation rho(r) = E[Z(x) Z(x + r)], for r = 0.5, 1 and 1.5 lengths;
+   * each rho is inverted for the length (r / -ln rho, exponential; r /
+   * sqrt(-ln rho), Gaussian), and the three are averaged.
+   */
+  template <int dim>
+  double
+  sampled_length(const Correlation correlation, const double length)
+  {
+    constexpr unsigned int    n_samples = 10, n_pairs = 1500;
+    const Distribution        normal   = Distribution::parse("normal(0, 1)");
+    double                    estimate = 0;
+    const std::vector<double> lags     = {0.5, 1.0, 1.5};
+    for (const double lag : lags)
+      {
+        double zz = 0, z2 = 0;
+        for (unsigned int s = 0; s < n_samples; ++s)
+          {
+            const RandomField<dim> field(normal, length, correlation, 7, s, 0);
+            for (unsigned int k = 0; k < n_pairs; ++k)
+              {
+                dealii::Point<dim>     x;
+                dealii::Tensor<1, dim> e;
+                for (unsigned int d = 0; d < dim; ++d)
+                  {
+                    x[d] = 200 * length *
+                           Spall::Stochastic::counter_uniform(99, s, k, d);
+                    e[d] = Spall::Stochastic::inverse_normal_cdf(
+                      Spall::Stochastic::counter_uniform(98, s, k, d));
+                  }
+                const double a = field.gaussian(x);
+                const double b =
+                  field.gaussian(x + lag * length * e / e.norm());
+                zz += a * b;
+                z2 += 0.5 * (a * a + b * b);
+              }
+          }
+        const double rho = zz / z2;
+        estimate += correlation == Correlation::exponential
+                      ? lag * length / -std::log(rho)
+                      : lag * length / std::sqrt(-std::log(rho));
+      }
+    return estimate / lags.size();
+  }
+} // namespace
+
+
+
+TEST(RandomField, SampledCorrelationLengthIsTheRequestedOne)
+{
+  // The must-show: within 10 % of the requested length, for both
+  // correlations, in 2D and 3D (measured: see the output).
+  for (const auto correlation :
+       {Correlation::exponential, Correlation::gaussian})
+    {
+      const double l2 = sampled_length<2>(correlation, 0.05);
+      const double l3 = sampled_length<3>(correlation, 0.05);
+      std::cout << (correlation == Correlation::exponential ? "exponential"
+                                                            : "gaussian")
+                << ": sampled length 2D " << l2 << ", 3D " << l3
+                << " m for 0.05 m requested\n";
+      EXPECT_NEAR(l2 / 0.05, 1, 0.1);
+      EXPECT_NEAR(l3 / 0.05, 1, 0.1);
+    }
+}
+
+
+
+TEST(RandomField, OnePointDistributionIsTheRequestedOne)
+{
+  // Points 40 lengths apart are independent: 1,000 values from 50
+  // realisations of 20 points follow the distribution (Kolmogorov-Smirnov at
+  // 1 %), and a shifted distribution is rejected by the same test.
+  const Distribution lognormal = Distribution::parse("lognormal(3.53e6, 0.18)");
+  std::vector<double> values;
+  for (unsigned int s = 0; s < 50; ++s)
+    {
+      const RandomField<3> field(
+        lognormal, 0.02, Correlation::exponential, 3, s, 1);
+      for (unsigned int k = 0; k < 20; ++k)
+        values.push_back(field.value(dealii::Point<3>(0.8 * k, 0.1, 0.2)));
+    }
+  const double critical = ks_critical_1_percent(values.size());
+  EXPECT_LT(ks_statistic(values,
+                         [&](const double x) { return lognormal.cdf(x); }),
+            critical);
+  const Distribution shifted = Distribution::parse("lognormal(3.7e6, 0.18)");
+  EXPECT_GT(ks_statistic(values,
+                         [&](const double x) { return shifted.cdf(x); }),
+            critical);
+}
+
+
+
+TEST(RandomField, DependsOnSeedSampleAndFieldOnly)
+{
+  const Distribution     d = Distribution::parse("normal(0, 1)");
+  const dealii::Point<2> x(0.3, 0.7);
+  const RandomField<2>   a(d, 0.1, Correlation::gaussian, 5, 2, 0);
+  const RandomField<2>   b(d, 0.1, Correlation::gaussian, 5, 2, 0);
+  EXPECT_EQ(a.gaussian(x), b.gaussian(x));
+  EXPECT_NE(a.gaussian(x),
+            RandomField<2>(d, 0.1, Correlation::gaussian, 6, 2, 0).gaussian(x));
+  EXPECT_NE(a.gaussian(x),
+            RandomField<2>(d, 0.1, Correlation::gaussian, 5, 3, 0).gaussian(x));
+  EXPECT_NE(a.gaussian(x),
+            RandomField<2>(d, 0.1, Correlation::gaussian, 5, 2, 1).gaussian(x));
+  // Nearby points are alike, far ones are not.
+  EXPECT_NEAR(a.gaussian(x),
+              a.gaussian(x + dealii::Tensor<1, 2>({0.001, 0})),
+              0.05);
 }

@@ -439,6 +439,15 @@ namespace Spall
        */
       double integrate_state(const unsigned int component) const;
 
+      /**
+       * Set state variable @p component of every particle to @p value at its
+       * reference position (a random field of a material parameter,
+       * Material::Interface::vary_per_point()). After setup().
+       */
+      void set_state_variable(
+        const unsigned int                                       component,
+        const std::function<double(const dealii::Point<dim> &)> &value);
+
     private:
       /**
        * @name The steps of setup(), in the order in which it takes them

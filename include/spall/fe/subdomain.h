@@ -123,6 +123,15 @@ namespace Spall
       double integrate_state(const unsigned int component) const;
 
       /**
+       * Set state variable @p component of every quadrature point to @p value
+       * at its reference position (a random field of a material parameter,
+       * Material::Interface::vary_per_point()). After setup().
+       */
+      void set_state_variable(
+        const unsigned int                                       component,
+        const std::function<double(const dealii::Point<dim> &)> &value);
+
+      /**
        * The quadrature points' F, P and material state into or from
        * @p archive (Checkpoint::Archive), after setup(); refuses another
        * mesh, partition or quadrature.

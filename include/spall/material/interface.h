@@ -111,6 +111,30 @@ namespace Spall
         return -1;
       }
 
+      /**
+       * The parameters this model can take per point (random fields,
+       * Stochastic/Random fields), named as the entries of its subsection
+       * ("Tensile strength"). The default: none.
+       */
+      virtual std::vector<std::string>
+      point_parameters() const
+      {
+        return {};
+      }
+
+      /**
+       * Let parameter @p name (one of point_parameters()) vary per point:
+       * the model keeps it as one more state variable, which
+       * initialize_state() sets to the scene's value and update() reads at
+       * each point; the caller then writes each point's value there. Returns
+       * its index among the state variables. Call after parse_parameters()
+       * and before any state is allocated. Without such a call a model
+       * reads its parameters from itself, as before: a field that is not
+       * declared costs no memory and one predictable branch per point.
+       * The default refuses every name (InputError naming @p name).
+       */
+      virtual unsigned int vary_per_point(const std::string &name);
+
       /** Set the state of one point to the virgin state. */
       virtual void
       initialize_state(double * /*state*/) const
@@ -189,6 +213,14 @@ namespace Spall
 
     /** Names of all registered models. */
     std::vector<std::string> registered_model_names();
+
+    /**
+     * The subsection of "Material" that holds the parameters of model
+     * @p name: the name with its first letter capitalised, as every other
+     * subsection of the parameter file ("linear elastic" -> "Linear
+     * elastic", "neo-Hookean" -> "Neo-Hookean").
+     */
+    std::string model_subsection(const std::string &name);
 
     /**
      * The plausibility_warnings() of @p model, the model named @p name in

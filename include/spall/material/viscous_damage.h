@@ -144,8 +144,22 @@ namespace Spall
 
       double reference_density() const override;
 
-      /** 0, 3 or 4 (see the class documentation). */
+      /**
+       * 0, 3 or 4 (see the class documentation), one more where the
+       * tensile strength varies per point.
+       */
       unsigned int n_state_variables() const override;
+
+      /** "Tensile strength", with damage on. */
+      std::vector<std::string> point_parameters() const override;
+
+      /**
+       * The tensile strength per point (the last state variable, "tensile
+       * strength", Pa): e0 and the softening strain of each point follow
+       * its own strength. Throws InputError for any other name, or with
+       * damage off (the strength would change nothing).
+       */
+      unsigned int vary_per_point(const std::string &name) override;
 
       /**
        * "damage strain" (kappa_max), "damage" (D), "damage delay" (q),
@@ -156,7 +170,7 @@ namespace Spall
       /** The last state variable, w_d; -1 with damage off. */
       int dissipated_energy_index() const override;
 
-      /** All zero: undamaged. */
+      /** All zero (undamaged), the per-point strength that of the scene. */
       void initialize_state(double *state) const override;
 
       /**
@@ -217,6 +231,9 @@ namespace Spall
        */
       double softening_strain(double h) const;
 
+      /** softening_strain() of a point whose tensile strength is @p ft. */
+      double softening_strain(double h, double ft) const;
+
       /**
        * The largest admissible characteristic length 2 E G_f / ft^2 (twice
        * Hillerborg's characteristic length). Units: m.
@@ -238,8 +255,15 @@ namespace Spall
        */
       double energy_release_rate(const Tensor2 &eps, double theta) const;
 
-      /** Static damage D_S for history kappa_max and softening strain e_d. */
-      double static_damage(double kappa_max, double e_d) const;
+      /**
+       * Static damage D_S for history kappa_max, softening strain e_d and
+       * damage threshold @p threshold (e0, or a point's own).
+       */
+      double
+      static_damage(double kappa_max, double e_d, double threshold) const;
+
+      /** The state variables of damage, rate and dissipation: 0, 3 or 4. */
+      unsigned int n_damage_variables() const;
 
       Parameters   params;
       SofteningLaw law = SofteningLaw::exponential_stress;
@@ -253,6 +277,12 @@ namespace Spall
       bool damage_on   = false;
       bool rate_on     = false;
       bool pressure_on = false;
+
+      /**
+       * The index of the tensile strength among the state variables where
+       * it varies per point (a random field, vary_per_point()), else -1.
+       */
+      int strength_index = -1;
 
       /** "Reference element size", if set. Units: m. */
       bool   has_reference_length = false;

@@ -21,6 +21,7 @@
 #include <spall/fracture/cracking_particles.h>
 #include <spall/material/interface.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -292,6 +293,15 @@ namespace Spall
 
     /** Number of MPI ranks. */
     unsigned int n_ranks() const;
+
+    /**
+     * Set material state variable @p component of every particle and FE
+     * quadrature point to @p value at its reference position (a random
+     * field). After setup().
+     */
+    void set_state_variable(
+      const unsigned int                                       component,
+      const std::function<double(const dealii::Point<dim> &)> &value);
 
     /**
      * Everything a run changes into or from @p archive

@@ -15,6 +15,7 @@
 #include <spall/output/vtu_writer.h>
 #include <spall/run/run.h>
 #include <spall/scene/scene.h>
+#include <spall/stochastic/parameters.h>
 #include <spall/time/central_difference.h>
 #include <spall/time/time_parameters.h>
 
@@ -124,10 +125,14 @@ namespace Spall
     /** The ranks this run is spread over. */
     const MPI_Comm communicator;
 
-    Effects                                       effects;
-    Time::Parameters                              time_parameters;
-    Output::Parameters                            output_parameters;
-    Checkpoint::Parameters                        checkpoint_parameters;
+    Effects                effects;
+    Time::Parameters       time_parameters;
+    Output::Parameters     output_parameters;
+    Checkpoint::Parameters checkpoint_parameters;
+    /** Subsection Stochastic: the random fields a run applies. */
+    Stochastic::Parameters stochastic;
+    /** The state variable of each field applied (Field sample >= 0). */
+    std::vector<unsigned int>                     field_state;
     ModelParameters                               model_parameters;
     std::unique_ptr<Material::Interface>          material;
     std::string                                   material_name;

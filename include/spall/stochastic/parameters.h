@@ -4,6 +4,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <spall/stochastic/distribution.h>
+#include <spall/stochastic/random_field.h>
 #include <spall/stochastic/sampler.h>
 
 #include <cstdint>
@@ -23,6 +24,17 @@ namespace Spall
       Distribution distribution;
     };
 
+    /** A material parameter that varies in space (a random field). */
+    struct FieldEntry
+    {
+      /** "Material/<Model name>/<Entry>". */
+      std::string entry;
+      /** The distribution of its value at each point, in its units. */
+      Distribution distribution;
+      /** The correlation length. Units: m. */
+      double length;
+    };
+
     /**
      * Parameters of subsection "Stochastic": what `spall ensemble` samples
      * and how (doc/user-guide.md). A normal run accepts and ignores them.
@@ -34,6 +46,16 @@ namespace Spall
     {
       /** The sampled entries, in the order given; none: not an ensemble. */
       std::vector<SampledEntry> entries;
+      /** The random fields, in the order given (field j is stream j). */
+      std::vector<FieldEntry> fields;
+      /** Their correlation function. */
+      Correlation correlation = Correlation::exponential;
+      /**
+       * The sample whose realisation of the fields a run applies; -1: none
+       * (the scene as written; spall ensemble sets it per sample).
+       */
+      int field_sample = -1;
+
       /** Number of samples per striking velocity, >= 1. */
       unsigned int n_samples = 32;
       /** The seed; sample i depends only on it and i. */
