@@ -1087,10 +1087,14 @@ namespace Spall
     double
     GmshMesh::cell_measure(const unsigned int c) const
     {
+      // In the frame of the cell's first vertex: the Jacobian's entries,
+      // sums of shape-function derivatives times coordinates, then carry a
+      // round-off of O(eps h), not O(eps |x|), wherever the mesh lies.
       std::array<Point<3>, 8> x;
       const unsigned int      n = cell_node_start[c + 1] - cell_node_start[c];
+      const Point<3>         &origin = nodes[cell_nodes[cell_node_start[c]]];
       for (unsigned int k = 0; k < n; ++k)
-        x[k] = nodes[cell_nodes[cell_node_start[c] + k]];
+        x[k] = Point<3>(nodes[cell_nodes[cell_node_start[c] + k]] - origin);
       return measure(gmsh_cell_type(cell_type[c]), x.data());
     }
 

@@ -1,4 +1,5 @@
 #include <deal.II/base/exceptions.h>
+#include <deal.II/base/geometry_info.h>
 #include <deal.II/base/point.h>
 
 #include <deal.II/grid/grid_tools.h>
@@ -39,13 +40,45 @@ namespace Spall
        * Tolerances of the checks after creation. A cell's measure from
        * deal.II and from GmshMesh::cell_measure() are two exact formulas of
        * the same (bi-, tri-)linear cell that differ by round-off, O(1e-15)
-       * relative; any mix-up of vertices changes the measure by far more
-       * than 1e-10 (or makes it negative). The sums add the same n terms in
-       * the same order, so they agree to round-off of O(1e-16 n), below
-       * 1e-12 for any mesh deal.II can hold.
+       * relative when both are evaluated in the cell's own frame (see
+       * local_measure()); any mix-up of vertices changes the measure by far
+       * more than 1e-10 (or makes it negative). The sums add the same n
+       * terms in the same order, so they agree to round-off of O(1e-16 n),
+       * below 1e-12 for any mesh deal.II can hold.
        */
       constexpr double cell_tolerance  = 1e-10;
       constexpr double total_tolerance = 1e-12;
+
+      /**
+       * The measure of @p cell by deal.II's formula
+       * (GridTools::cell_measure(), what cell->measure() evaluates),
+       * applied to the cell's vertices relative to its vertex 0. The
+       * formula is a polynomial of degree dim in the vertex coordinates;
+       * in absolute coordinates its terms are O(|x|^dim) and cancel to the
+       * O(h^dim) of the cell, so its relative round-off grows as
+       * eps (|x| / h)^dim: 1.1e-10 for a 1.7 mm cell of
+       * meshes/plate-with-hole.geo meshed at 5 mm, 0.27 m from the origin,
+       * which the check refused, and 3e-8 for a 2 mm cell 3 m away.
+       * Relative to a vertex of the cell every term is O(h^dim) and the
+       * round-off is O(eps), as cell_tolerance assumes, wherever the mesh
+       * lies.
+       */
+      template <int dim>
+      double
+      local_measure(
+        const typename dealii::Triangulation<dim, dim>::cell_iterator &cell)
+      {
+        constexpr unsigned int n = dealii::GeometryInfo<dim>::vertices_per_cell;
+        std::vector<dealii::Point<dim>> x(n);
+        std::array<unsigned int, n>     indices;
+        for (unsigned int k = 0; k < n; ++k)
+          {
+            x[k]       = dealii::Point<dim>(cell->vertex(k) - cell->vertex(0));
+            indices[k] = k;
+          }
+        return dealii::GridTools::cell_measure<dim>(
+          x, dealii::ArrayView<const unsigned int>(indices.data(), n));
+      }
     } // namespace
 
 
@@ -194,7 +227,7 @@ namespace Spall
       for (const auto &cell : tria.cell_iterators_on_level(0))
         {
           const unsigned int c            = cell->index();
-          const double       measure      = cell->measure();
+          const double       measure      = local_measure<dim>(cell);
           const double       mesh_measure = mesh.cell_measure(c);
           if (!(measure > 0) || !(std::abs(measure - mesh_measure) <=
                                   cell_tolerance * mesh_measure))

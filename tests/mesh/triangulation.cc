@@ -295,6 +295,112 @@ TEST(Triangulation, GeoWithTwoMeshSizes)
   EXPECT_NEAR(total_measure(tria), 0.006, 1e-12 * 0.006);
 }
 
+namespace
+{
+  /**
+   * A GmshMesh of n^dim quadrilaterals or hexahedra of size h with the
+   * corner @p corner, every node moved by up to 0.1 h in each direction
+   * (a fixed pattern), so that the cells are general (bi-, tri-)linear
+   * cells, no parallelograms; no face is tagged.
+   */
+  template <int dim>
+  GmshMesh
+  jittered_block(const Point<3> &corner, const double h, const unsigned int n)
+  {
+    GmshMesh mesh;
+    mesh.dim             = dim;
+    mesh.source          = "jittered block";
+    const unsigned int m = n + 1, n_z = dim == 3 ? m : 1;
+    for (unsigned int k = 0; k < n_z; ++k)
+      for (unsigned int j = 0; j < m; ++j)
+        for (unsigned int i = 0; i < m; ++i)
+          {
+            const unsigned int node = i + m * (j + m * k);
+            Point<3>           x    = corner;
+            x[0] += h * (i + 0.1 * std::sin(1.3 * node + 0.2));
+            x[1] += h * (j + 0.1 * std::sin(2.9 * node + 0.5));
+            if (dim == 3)
+              x[2] += h * (k + 0.1 * std::sin(4.1 * node + 0.7));
+            mesh.nodes.push_back(x);
+          }
+    // gmsh's order: each layer counter-clockwise, the lower layer first.
+    constexpr unsigned int corners[8][3] = {{0, 0, 0},
+                                            {1, 0, 0},
+                                            {1, 1, 0},
+                                            {0, 1, 0},
+                                            {0, 0, 1},
+                                            {1, 0, 1},
+                                            {1, 1, 1},
+                                            {0, 1, 1}};
+    const unsigned int     n_vertices    = dim == 3 ? 8 : 4;
+    mesh.cell_node_start.push_back(0);
+    for (unsigned int k = 0; k < (dim == 3 ? n : 1); ++k)
+      for (unsigned int j = 0; j < n; ++j)
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            for (unsigned int v = 0; v < n_vertices; ++v)
+              mesh.cell_nodes.push_back(
+                i + corners[v][0] +
+                m * (j + corners[v][1] + m * (k + corners[v][2])));
+            mesh.cell_node_start.push_back(mesh.cell_nodes.size());
+            mesh.cell_type.push_back(dim == 3 ? 5 : 3);
+            mesh.cell_tag.push_back(mesh.cell_type.size());
+            mesh.material_id.push_back(1);
+          }
+    mesh.face_node_start.push_back(0);
+    return mesh;
+  }
+
+  /**
+   * create_triangulation() takes the jittered block of cells of size @p h
+   * at @p corner, and the cells' measures in the triangulation and in the
+   * mesh are those of the same block at the origin.
+   */
+  template <int dim>
+  void
+  expect_block_accepted(const Point<3> &corner, const double h)
+  {
+    SCOPED_TRACE(std::to_string(dim) + "D block at (" +
+                 std::to_string(corner[0]) + ", " + std::to_string(corner[1]) +
+                 ", " + std::to_string(corner[2]) + ")");
+    const unsigned int n     = 3;
+    const GmshMesh     mesh  = jittered_block<dim>(corner, h, n);
+    const GmshMesh     local = jittered_block<dim>(Point<3>(), h, n);
+    Triangulation<dim> tria;
+    EXPECT_NO_THROW(create_triangulation(mesh, tria));
+    ASSERT_EQ(tria.n_active_cells(), std::pow(n, dim));
+    for (unsigned int c = 0; c < mesh.n_cells(); ++c)
+      {
+        const double v = local.cell_measure(c);
+        // The nodes at the corner differ from those at the origin by the
+        // round-off of corner + h (...): O(eps |corner|) absolute, so
+        // O(eps |corner| / h) relative in each edge.
+        EXPECT_NEAR(mesh.cell_measure(c), v, 1e-11 * v) << "cell " << c;
+      }
+  }
+} // namespace
+
+TEST(Triangulation, MeasureCheckWhereverTheMeshLies)
+{
+  // deal.II's cell->measure() is a polynomial of degree dim in the absolute
+  // coordinates and loses (|x| / h)^dim digits: 1e-10 relative for the
+  // 1.7 mm cells of meshes/plate-with-hole.geo at 5 mm 0.27 m from the
+  // origin, 3e-8 for 2 mm cells 3 m away, so the check refused valid
+  // meshes. It must not depend on where the mesh lies.
+  for (const Point<3> &corner :
+       {Point<3>(), Point<3>(0.18, 0.19, 0.04), Point<3>(1.9, -2.2, 0.7)})
+    {
+      expect_block_accepted<3>(corner, 0.002);
+      expect_block_accepted<2>(corner, 0.0005);
+    }
+  // The mesh the coupled block-with-hole reference of doc/coupling.md
+  // needs: 4 x 60 x 33 cells in the plane, 10 layers.
+  Triangulation<3> tria;
+  EXPECT_NO_THROW(
+    create_triangulation(meshes("plate-with-hole.geo"), 0.005, tria));
+  EXPECT_EQ(tria.n_active_cells(), 4u * 60 * 33 * 10);
+}
+
 TEST(Triangulation, InvalidCellsAreRefused)
 {
   Triangulation<3> tria;

@@ -150,7 +150,8 @@ namespace Spall
 
       /**
        * Volume (area in 2D) of cell @p c with its (bi-, tri-)linear shape,
-       * integrated exactly. Units: m^dim.
+       * integrated exactly, relative to its first vertex: the round-off is
+       * O(1e-16) relative wherever the cell lies. Units: m^dim.
        */
       double cell_measure(unsigned int c) const;
 
