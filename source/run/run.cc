@@ -5,6 +5,7 @@
 #include <spall/run/run.h>
 #include <spall/run/simulation.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -216,6 +217,34 @@ namespace Spall
     out << line.str() << "\n";
     Warnings found =
       time_parameters.plausibility_warnings(dt, wave_speed, minimum_steps);
+    // The particles' stable step is a fraction of the order of one of
+    // their spacing over the wave speed; far below it, some MLS support is
+    // nearly singular (a distorted or strongly graded mesh at a small
+    // dilation), which the moment matrix check lets pass but which makes
+    // the run that many times dearer.
+    if (const auto *particles = model->efg();
+        particles != nullptr && particles->n_particles() > 0)
+      {
+        const auto  &spacing = particles->particles().spacing;
+        const double h_min = *std::min_element(spacing.begin(), spacing.end());
+        const double expected      = h_min / wave_speed;
+        constexpr double far_below = 0.05;
+        if (integrator->stable_time_step < far_below * expected)
+          {
+            std::ostringstream message;
+            message << std::setprecision(3) << "the stable time step "
+                    << integrator->stable_time_step << " s is "
+                    << expected / integrator->stable_time_step
+                    << " times below the particles' smallest spacing over the "
+                       "P-wave speed ("
+                    << expected
+                    << " s): some particle's MLS support is nearly singular "
+                       "(a distorted or strongly graded mesh), and the run "
+                       "takes that many more steps; a larger EFG/Dilation "
+                       "(e.g. 2) restores it";
+            found.push_back(InputError("EFG/Dilation", message.str()));
+          }
+      }
     const Warnings of_load = load.plausibility_warnings(dt, minimum_steps);
     found.insert(found.end(), of_load.begin(), of_load.end());
     warn(found);

@@ -1154,3 +1154,17 @@ print("Vr of the two realisations:", v)
 assert len(v) == 2 and v[0] != v[1], v
 assert "Field sample" not in open("ens/v434/deterministic/overrides.txt").read()
 PY]=] ${BIN} ${CMAKE_SOURCE_DIR}/parameter_files/hanchak-48MPa-axisymmetric-ensemble.prm)
+
+# A nearly singular MLS support (the O-grid plate at 2 cm with a strong
+# radial grading, pure EFG at the default dilation) passes the moment
+# matrix check but makes the stable step 254 times smaller than the
+# spacing implies: a warning names EFG/Dilation; at Dilation 2 it is gone.
+spall_cli_test(ill_conditioned_supports_warn
+  --stderr [=[EFG/Dilation: the stable time step 1\.63e-08 s is 254 times below the particles' smallest spacing over the P-wave speed]=]
+  --stdout [=[block-with-hole-curved-coupled\.prm: valid$]=]
+  -- ${BIN} --validate ${CMAKE_SOURCE_DIR}/parameter_files/block-with-hole-curved-coupled.prm
+     --threads 1 --set Discretization=efg --set "Geometry/Mesh/Mesh size=0.02"
+     --set "Geometry/Mesh/Parameters=q=1.21")
+add_test(NAME cli/ill_conditioned_supports_larger_dilation
+  COMMAND sh -c "! ${BIN} --validate ${CMAKE_SOURCE_DIR}/parameter_files/block-with-hole-curved-coupled.prm --threads 1 --set Discretization=efg --set 'Geometry/Mesh/Mesh size=0.02' --set 'Geometry/Mesh/Parameters=q=1.21' --set EFG/Dilation=2 2>&1 | grep -q 'EFG/Dilation: the stable'")
+set_tests_properties(cli/ill_conditioned_supports_larger_dilation PROPERTIES LABELS cli)
