@@ -79,13 +79,14 @@ namespace Spall
           "Force blocks",
           "2",
           dealii::Patterns::Integer(1, 1024),
-          "Number of blocks into which the particles' force loop is split, "
-          "each summed into its own buffer and the buffers added in a fixed "
-          "order: the threads share the blocks, so the result depends on "
-          "this number but not on the number of threads or on the cores the "
-          "process may use. More blocks than threads waste memory (one "
-          "force buffer per block); fewer leave threads idle. Set it to the "
-          "number of cores on a larger machine.");
+          "Number of blocks into which the particles' force loop, and the "
+          "FE far field's cell loop, are split, each summed into its own "
+          "buffer and the buffers added in a fixed order: the threads share "
+          "the blocks, so the result depends on this number but not on the "
+          "number of threads or on the cores the process may use. More "
+          "blocks than threads waste memory (one force buffer per block); "
+          "fewer leave threads idle. Set it to the number of cores on a "
+          "larger machine.");
         prm.declare_entry(
           "Re-basing",
           "false",

@@ -21,6 +21,9 @@
 #include <deal.II/matrix_free/matrix_free.h>
 
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <spall/base/input_error.h>
 #include <spall/checkpoint/archive.h>
 #include <spall/fe/subdomain.h>
@@ -47,10 +50,12 @@ namespace Spall
 
       Implementation(const Idealization         idealization,
                      const Material::Interface &material,
-                     const MPI_Comm             communicator)
+                     const MPI_Comm             communicator,
+                     const unsigned int         force_blocks)
         : idealization(idealization)
         , material(material)
         , communicator(communicator)
+        , force_blocks(std::max(1u, force_blocks))
         , triangulation(communicator)
         , fe(FE_Q<dim>(1), dim)
         , dof_handler(triangulation)
@@ -78,9 +83,19 @@ namespace Spall
       double dt_now    = 0;
       bool   probe_now = false;
 
-      const Idealization                        idealization;
-      const Material::Interface                &material;
-      const MPI_Comm                            communicator;
+      const Idealization         idealization;
+      const Material::Interface &material;
+      const MPI_Comm             communicator;
+      /**
+       * Blocks of the cell loop, each scattered into its own buffer and the
+       * buffers added in a fixed order (EFG/Force blocks): threads share
+       * the blocks, so the forces do not depend on their number. deal.II
+       * 9.4 runs MatrixFree::cell_loop serially with oneAPI TBB (Debian's),
+       * so the blocks are what gives the FE loop its threads.
+       */
+      const unsigned int force_blocks;
+      /** The blocks' buffers (none for one block). */
+      std::vector<DistVector>                   block_dst;
       parallel::distributed::Triangulation<dim> triangulation;
       FESystem<dim>                             fe;
       DoFHandler<dim>                           dof_handler;
@@ -411,10 +426,53 @@ namespace Spall
                 }
             }
         };
-      matrix_free.template cell_loop<DistVector, DistVector>(cell_operation,
-                                                             dst,
-                                                             src,
-                                                             true);
+      const unsigned int n_batches = matrix_free.n_cell_batches();
+      const unsigned int n_blocks  = std::min(force_blocks, n_batches);
+      if (n_blocks <= 1)
+        matrix_free.template cell_loop<DistVector, DistVector>(cell_operation,
+                                                               dst,
+                                                               src,
+                                                               true);
+      else
+        {
+          // The cell loop in fixed contiguous blocks on the threads, each
+          // into its own buffer (owned and ghost entries), added in block
+          // order, then the ghosts' contributions sent to their owners.
+          src.update_ghost_values();
+          block_dst.resize(n_blocks);
+          for (auto &b : block_dst)
+            if (b.size() != dst.size())
+              matrix_free.initialize_dof_vector(b);
+          tbb::parallel_for(
+            tbb::blocked_range<unsigned int>(0, n_blocks, 1),
+            [&](const tbb::blocked_range<unsigned int> &range) {
+              for (unsigned int k = range.begin(); k < range.end(); ++k)
+                {
+                  DistVector        &out = block_dst[k];
+                  const unsigned int n_local =
+                    out.locally_owned_size() +
+                    out.get_partitioner()->n_ghost_indices();
+                  std::fill(out.begin(), out.begin() + n_local, 0.0);
+                  const unsigned int first =
+                    (std::uint64_t(n_batches) * k) / n_blocks;
+                  const unsigned int last =
+                    (std::uint64_t(n_batches) * (k + 1)) / n_blocks;
+                  cell_operation(matrix_free, out, src, {first, last});
+                }
+            });
+          const unsigned int n_local =
+            dst.locally_owned_size() + dst.get_partitioner()->n_ghost_indices();
+          double *d = dst.begin();
+          std::copy(block_dst[0].begin(), block_dst[0].begin() + n_local, d);
+          for (unsigned int k = 1; k < n_blocks; ++k)
+            {
+              const double *b = block_dst[k].begin();
+              for (unsigned int i = 0; i < n_local; ++i)
+                d[i] += b[i];
+            }
+          dst.compress(VectorOperation::add);
+          src.zero_out_ghost_values();
+        }
       const std::string message =
         Utilities::MPI::max(failure.empty() ? 0 : 1, communicator) > 0
           ? (failure.empty() ? std::string("material update failed on another "
@@ -430,10 +488,12 @@ namespace Spall
     template <int dim>
     Subdomain<dim>::Subdomain(const Idealization         idealization,
                               const Material::Interface &material,
-                              const MPI_Comm             communicator)
+                              const MPI_Comm             communicator,
+                              const unsigned int         force_blocks)
       : impl(std::make_unique<Implementation>(idealization,
                                               material,
-                                              communicator))
+                                              communicator,
+                                              force_blocks))
     {}
 
 

@@ -415,9 +415,11 @@ namespace Spall
     if (mode == Discretization::efg)
       return;
 
-    fe_domain = std::make_unique<FE::Subdomain<dim>>(parameters.idealization,
-                                                     material,
-                                                     communicator);
+    fe_domain =
+      std::make_unique<FE::Subdomain<dim>>(parameters.idealization,
+                                           material,
+                                           communicator,
+                                           parameters.efg.force_blocks);
     if (conversion)
       {
         const Coupling::Conversion<dim> *c = conversion.get();

@@ -60,9 +60,15 @@ namespace Spall
        */
       using WeightFunction = std::function<double(const dealii::Point<dim> &)>;
 
+      /**
+       * The far field of @p material on the ranks of @p communicator; its
+       * cell loop in @p force_blocks fixed blocks on the threads
+       * (EFG/Force blocks: the forces depend on it, not on the threads).
+       */
       Subdomain(const Idealization         idealization,
                 const Material::Interface &material,
-                const MPI_Comm             communicator);
+                const MPI_Comm             communicator,
+                const unsigned int         force_blocks = 1);
       ~Subdomain();
 
       /**
