@@ -17,6 +17,7 @@ packages=(
   numdiff
   python3-matplotlib python3-numpy
   libgtest-dev              # the test suite (GoogleTest)
+  procps                    # pkill/pgrep: the checkpoint tests kill runs
   clang-format
 )
 if [ "${SPALL_WITH_LAMMPS:-0}" = 1 ]; then
