@@ -10,6 +10,22 @@ namespace Spall
 {
   namespace Stochastic
   {
+    namespace
+    {
+      /** "Sub / Entry" names the same entry as "Sub/Entry": the latter. */
+      std::string
+      entry_path(const std::string &text)
+      {
+        std::string path;
+        for (const std::string &part :
+             dealii::Utilities::split_string_list(text, '/'))
+          path += (path.empty() ? "" : "/") + part;
+        return path;
+      }
+    } // namespace
+
+
+
     void
     Parameters::declare_parameters(dealii::ParameterHandler &prm)
     {
@@ -132,11 +148,7 @@ namespace Spall
                                ": expected 'Sub/Entry: distribution', e.g. "
                                "'Projectile/Striking velocity: normal(434, "
                                "5)'");
-          // "Sub / Entry" names the same entry as "Sub/Entry".
-          std::string path;
-          for (const std::string &part :
-               dealii::Utilities::split_string_list(item.substr(0, colon), '/'))
-            path += (path.empty() ? "" : "/") + part;
+          const std::string path = entry_path(item.substr(0, colon));
           if (path.empty())
             throw InputError(where, which + ": the entry is empty");
           if (std::find_if(entries.begin(),
@@ -180,10 +192,7 @@ namespace Spall
                                "distribution, correlation length', e.g. "
                                "'Material/Viscous damage/Tensile strength: "
                                "lognormal(3.53e6, 0.18), 0.02'");
-          std::string path;
-          for (const std::string &part :
-               dealii::Utilities::split_string_list(item.substr(0, colon), '/'))
-            path += (path.empty() ? "" : "/") + part;
+          const std::string path = entry_path(item.substr(0, colon));
           if (std::find_if(fields.begin(),
                            fields.end(),
                            [&](const FieldEntry &e) {

@@ -431,3 +431,53 @@ TEST(RandomField, DependsOnSeedSampleAndFieldOnly)
               a.gaussian(x + dealii::Tensor<1, 2>({0.001, 0})),
               0.05);
 }
+
+
+
+TEST(RandomField, EntriesParsedAndRefused)
+{
+  const auto parse = [](const std::string &list) {
+    dealii::ParameterHandler prm;
+    Spall::Stochastic::Parameters::declare_parameters(prm);
+    prm.enter_subsection("Stochastic");
+    prm.set("Random fields", list);
+    prm.set("Correlation function", "gaussian");
+    prm.set("Field sample", "3");
+    prm.leave_subsection();
+    Spall::Stochastic::Parameters p;
+    p.parse_parameters(prm);
+    return p;
+  };
+  const auto p = parse("Material / Viscous damage / Tensile strength: "
+                       "truncated(lognormal(3.53e6, 0.18), 2e6, 6e6), 0.02");
+  ASSERT_EQ(p.fields.size(), 1u);
+  EXPECT_EQ(p.fields[0].entry, "Material/Viscous damage/Tensile strength");
+  EXPECT_EQ(p.fields[0].length, 0.02);
+  EXPECT_EQ(p.correlation, Correlation::gaussian);
+  EXPECT_EQ(p.field_sample, 3);
+
+  const std::vector<std::pair<std::string, std::string>> bad = {
+    {"A/B: normal(1, 1)",
+     "expected 'Material/<Model name>/<Entry>: "
+     "distribution, correlation length'"},
+    {"A/B: normal(1, 1), -0.1",
+     "the correlation length '-0.1' is not a "
+     "number > 0"},
+    {"A/B: normal(1, 1), 1 cm", "the correlation length '1 cm'"},
+    {"A/B: normal(1, 1), 0.1; A/B: normal(2, 1), 0.1", "'A/B' is given twice"},
+    {"A/B: normal(1, -1), 0.1", "the standard deviation"}};
+  for (const auto &[list, message] : bad)
+    {
+      try
+        {
+          parse(list);
+          ADD_FAILURE() << list << " was accepted";
+        }
+      catch (const Spall::InputError &e)
+        {
+          EXPECT_EQ(e.entry(), "Stochastic/Random fields");
+          EXPECT_NE(std::string(e.what()).find(message), std::string::npos)
+            << list << ": " << e.what();
+        }
+    }
+}
