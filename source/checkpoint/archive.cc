@@ -99,7 +99,8 @@ namespace Spall
     Archive::check_length(const std::uint64_t n, const std::size_t size) const
     {
       if (n > remaining / size)
-        throw Error("checkpoint " + source + " is truncated or corrupt (a length of " +
+        throw Error("checkpoint " + source +
+                    " is truncated or corrupt (a length of " +
                     std::to_string(n) + " beyond its end)");
     }
 
