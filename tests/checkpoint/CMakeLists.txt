@@ -35,11 +35,13 @@ spall_resume_test(resume_errors errors ${SPALL_RESUME_HANCHAK})
 
 # The same in 3D: the quarter Hanchak slab, coupled, at 8 mm (1,817
 # particles, 1,816 cracks, constraint rows solved by conjugate gradients
-# between refactorisations), 108 steps, a checkpoint every 20.
+# between refactorisations), 108 steps, a checkpoint every 15 (at every
+# 20 the counter of the solver's work happens not to matter at the
+# interrupted checkpoint, and the mutation checkpoint-solver-work survives).
 spall_resume_test(interrupted_write_3d_coupled_impact interrupted-write
   --scene ${CMAKE_SOURCE_DIR}/parameter_files/hanchak-48MPa-3d-quarter-coupled.prm
   --set "Geometry/Mesh/Mesh size=0.008" --set "Projectile/Striking velocity=1058"
-  --set "Time/End time=1.5e-4" --set "Checkpoint/Step interval=20"
+  --set "Time/End time=1.5e-4" --set "Checkpoint/Step interval=15"
   --set "Output/Write particles=false" --set "Output/Write FE mesh=false")
 
 # Distributed FE on 2 MPI ranks: a file per rank, killed and resumed (the

@@ -260,6 +260,37 @@ TEST(Sampler, BadDistributionsRefused)
 
 
 
+namespace
+{
+  /**
+   * Each (list, message) of @p bad, given to @p parse, throws an InputError
+   * naming @p entry whose text contains the message.
+   */
+  template <typename Parse>
+  void
+  expect_refused(const Parse                                            &parse,
+                 const std::vector<std::pair<std::string, std::string>> &bad,
+                 const std::string                                      &entry)
+  {
+    for (const auto &[list, message] : bad)
+      {
+        try
+          {
+            parse(list);
+            ADD_FAILURE() << list << " was accepted";
+          }
+        catch (const Spall::InputError &e)
+          {
+            EXPECT_EQ(e.entry(), entry);
+            EXPECT_NE(std::string(e.what()).find(message), std::string::npos)
+              << list << ": " << e.what();
+          }
+      }
+  }
+} // namespace
+
+
+
 TEST(Sampler, ParametersParsedAndRefused)
 {
   const auto parse = [](const std::string &list) {
@@ -293,20 +324,7 @@ TEST(Sampler, ParametersParsedAndRefused)
     {"A/B: normal(1, 1); A/C: normal(1, -1)",
      "parameter 2 'A/C: normal(1, -1)': 'normal(1, -1)': the standard "
      "deviation"}};
-  for (const auto &[list, message] : bad)
-    {
-      try
-        {
-          parse(list);
-          ADD_FAILURE() << list << " was accepted";
-        }
-      catch (const Spall::InputError &e)
-        {
-          EXPECT_EQ(e.entry(), "Stochastic/Parameters");
-          EXPECT_NE(std::string(e.what()).find(message), std::string::npos)
-            << list << ": " << e.what();
-        }
-    }
+  expect_refused(parse, bad, "Stochastic/Parameters");
 }
 
 
@@ -466,18 +484,5 @@ TEST(RandomField, EntriesParsedAndRefused)
     {"A/B: normal(1, 1), 1 cm", "the correlation length '1 cm'"},
     {"A/B: normal(1, 1), 0.1; A/B: normal(2, 1), 0.1", "'A/B' is given twice"},
     {"A/B: normal(1, -1), 0.1", "the standard deviation"}};
-  for (const auto &[list, message] : bad)
-    {
-      try
-        {
-          parse(list);
-          ADD_FAILURE() << list << " was accepted";
-        }
-      catch (const Spall::InputError &e)
-        {
-          EXPECT_EQ(e.entry(), "Stochastic/Random fields");
-          EXPECT_NE(std::string(e.what()).find(message), std::string::npos)
-            << list << ": " << e.what();
-        }
-    }
+  expect_refused(parse, bad, "Stochastic/Random fields");
 }
