@@ -190,8 +190,6 @@ namespace Spall
                                          std::vector<index_type>      &nodes,
                                          std::vector<double> &values) const
     {
-      const auto &position = *config.position;
-      const auto &radius   = *config.radius;
       config.search->find_covering_nodes(x, nodes);
       nodes.erase(std::remove_if(nodes.begin(),
                                  nodes.end(),
@@ -199,6 +197,22 @@ namespace Spall
                                    return is_released(J) || !visible(J, X);
                                  }),
                   nodes.end());
+      shape_values_of(x, config, own, mls, nodes, values);
+    }
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::shape_values_of(const dealii::Point<dim>     &x,
+                                    const Configuration          &config,
+                                    const unsigned int            own,
+                                    const MLSShapeFunctions<dim> &mls,
+                                    std::vector<index_type>      &nodes,
+                                    std::vector<double>          &values) const
+    {
+      const auto &position = *config.position;
+      const auto &radius   = *config.radius;
       if (!nodes.empty())
         {
           try
@@ -247,10 +261,11 @@ namespace Spall
 
     template <int dim>
     void
-    Subdomain<dim>::rebuild_row(const unsigned int            i,
-                                const Visibility             &visible,
-                                const MLSShapeFunctions<dim> &mls,
-                                RowScratch                   &scratch)
+    Subdomain<dim>::rebuild_row(const unsigned int                i,
+                                const Visibility                 *visible,
+                                const std::vector<PointNodePair> &hidden,
+                                const MLSShapeFunctions<dim>     &mls,
+                                RowScratch                       &scratch)
     {
       const unsigned int s = gradient.start[i], e = gradient.start[i + 1];
       // The physical displacement of the particle must not jump: the
@@ -284,58 +299,93 @@ namespace Spall
       std::vector<index_type> &nodes       = scratch.neighbors;
       std::vector<double>     &values      = scratch.values;
       const double             inv_measure = 1.0 / cloud.cell_measure[i];
+      // The covering nodes of the row's point number @p point at X that
+      // are neither released nor hidden, and their shape functions.
+      // The row's slots of the nodes of nodes[] (scratch.pattern).
+      std::vector<index_type> &slots = scratch.pattern;
+      auto shape_values_at_point     = [&](const unsigned int        point,
+                                       const dealii::Point<dim> &X) {
+        // The row's pattern holds every node that covers one of its points
+        // (row_pattern()): the covering ones, ascending as the neighbour
+        // search gives them, by its distance test. The hidden pairs of the
+        // point are walked along, ascending as the nodes.
+        auto       hidden_pair = std::lower_bound(hidden.begin(),
+                                            hidden.end(),
+                                            point_node_pair(point, 0));
+        const auto hidden_end  = std::lower_bound(hidden_pair,
+                                                 hidden.end(),
+                                                 point_node_pair(point + 1, 0));
+        nodes.clear();
+        slots.clear();
+        for (unsigned int k = s; k < e; ++k)
+          {
+            const index_type J = gradient.node[k];
+            if (!(((*reference.position)[J] - X).norm_square() <
+                  (*reference.radius)[J] * (*reference.radius)[J]) ||
+                is_released(J))
+              continue;
+            if (visible)
+              {
+                if (!(*visible)(J, X))
+                  continue;
+              }
+            else
+              {
+                const PointNodePair key = point_node_pair(point, J);
+                while (hidden_pair != hidden_end && *hidden_pair < key)
+                  ++hidden_pair;
+                if (hidden_pair != hidden_end && *hidden_pair == key)
+                  continue;
+              }
+            nodes.push_back(J);
+            slots.push_back(k);
+          }
+        shape_values_of(X, reference, i, mls, nodes, values);
+        // The last fallback (a point that sees nothing) is its own node.
+        if (nodes.size() == 1 && nodes[0] == i)
+          slots.assign(1, slot(i));
+      };
       for (unsigned int q = cloud.face_start[i]; q < cloud.face_start[i + 1];
            ++q)
         {
-          const auto &X = cloud.face_point[q];
-          visible_shape_values(X, X, reference, i, visible, mls, nodes, values);
+          shape_values_at_point(1 + q - cloud.face_start[i],
+                                cloud.face_point[q]);
           const dealii::Tensor<1, dim> nw =
             cloud.face_weighted_normal[q] * inv_measure;
           for (unsigned int k = 0; k < nodes.size(); ++k)
-            gradient.coefficient[slot(nodes[k])] += values[k] * nw;
+            gradient.coefficient[slots[k]] += values[k] * nw;
         }
-      const auto &X = cloud.position[i];
-      visible_shape_values(X, X, reference, i, visible, mls, nodes, values);
+      shape_values_at_point(0, cloud.position[i]);
       for (unsigned int k = 0; k < nodes.size(); ++k)
-        value[slot(nodes[k])] += values[k];
+        value[slots[k]] += values[k];
       subtract_new_value();
     }
 
 
 
     template <int dim>
-    std::vector<unsigned int>
-    Subdomain<dim>::rows_separated(const std::vector<unsigned int> &candidates,
-                                   const Visibility &visible) const
+    std::vector<std::vector<typename Subdomain<dim>::PointNodePair>>
+    Subdomain<dim>::hidden_pairs(const std::vector<unsigned int> &candidates,
+                                 const PairTest                  &test) const
     {
       Assert(!parameters.rebasing, dealii::ExcNotImplemented());
-      std::vector<unsigned char> separated(candidates.size(), 0);
+      std::vector<std::vector<PointNodePair>> hidden(candidates.size());
       tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, candidates.size(), 16),
         [&](const tbb::blocked_range<std::size_t> &range) {
+          std::vector<dealii::Point<dim>> points;
           for (std::size_t r = range.begin(); r < range.end(); ++r)
             {
               const unsigned int i = candidates[r];
+              points.assign(1, cloud.position[i]);
+              points.insert(points.end(),
+                            cloud.face_point.begin() + cloud.face_start[i],
+                            cloud.face_point.begin() + cloud.face_start[i + 1]);
               const auto s = gradient.start[i], e = gradient.start[i + 1];
-              auto       separates = [&](const dealii::Point<dim> &x) {
-                for (unsigned int k = s; k < e; ++k)
-                  if (!visible(gradient.node[k], x))
-                    return true;
-                return false;
-              };
-              bool found = separates(cloud.position[i]);
-              for (unsigned int q = cloud.face_start[i];
-                   !found && q < cloud.face_start[i + 1];
-                   ++q)
-                found = separates(cloud.face_point[q]);
-              separated[r] = found;
+              test(i, points, gradient.node.data() + s, e - s, hidden[r]);
             }
         });
-      std::vector<unsigned int> rows;
-      for (std::size_t r = 0; r < candidates.size(); ++r)
-        if (separated[r])
-          rows.push_back(candidates[r]);
-      return rows;
+      return hidden;
     }
 
 
@@ -356,9 +406,33 @@ namespace Spall
       tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, particles.size(), 16),
         [&](const tbb::blocked_range<std::size_t> &range) {
+          RowScratch                       scratch;
+          const std::vector<PointNodePair> none;
+          for (std::size_t r = range.begin(); r < range.end(); ++r)
+            rebuild_row(particles[r], &visible, none, mls, scratch);
+        });
+    }
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::rebuild_rows(
+      const std::vector<unsigned int>               &particles,
+      const std::vector<std::vector<PointNodePair>> &hidden)
+    {
+      Assert(search, dealii::ExcMessage("enable_fracture() before setup()"));
+      Assert(!parameters.rebasing, dealii::ExcNotImplemented());
+      AssertDimension(hidden.size(), n_particles());
+      const MLSShapeFunctions<dim> mls(
+        Kernel{parameters.kernel, parameters.exponential_shape});
+      tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, particles.size(), 16),
+        [&](const tbb::blocked_range<std::size_t> &range) {
           RowScratch scratch;
           for (std::size_t r = range.begin(); r < range.end(); ++r)
-            rebuild_row(particles[r], visible, mls, scratch);
+            rebuild_row(
+              particles[r], nullptr, hidden[particles[r]], mls, scratch);
         });
     }
 
@@ -418,39 +492,52 @@ namespace Spall
 
     // The members defined here (the class itself is instantiated in
     // subdomain.cc, with the members defined there).
-#define INSTANTIATE(dim)                                                    \
-  template bool Subdomain<dim>::within_limits(const Material::Tensor2 &)    \
-    const;                                                                  \
-  template bool Subdomain<dim>::due_for_rebasing(const Material::Tensor2 &) \
-    const;                                                                  \
-  template std::vector<unsigned int> Subdomain<dim>::release(               \
-    const std::vector<unsigned int> &);                                     \
-  template unsigned int              Subdomain<dim>::n_released() const;    \
-  template std::vector<unsigned int> Subdomain<dim>::particles_within(      \
-    const dealii::Point<dim> &, const double) const;                        \
-  template double Subdomain<dim>::max_support_radius() const;               \
-  template typename Subdomain<dim>::Configuration                           \
-                Subdomain<dim>::reference_configuration() const;            \
-  template void Subdomain<dim>::visible_shape_values(                       \
-    const dealii::Point<dim> &,                                             \
-    const dealii::Point<dim> &,                                             \
-    const Configuration &,                                                  \
-    const unsigned int,                                                     \
-    const Visibility &,                                                     \
-    const MLSShapeFunctions<dim> &,                                         \
-    std::vector<index_type> &,                                              \
-    std::vector<double> &) const;                                           \
-  template void Subdomain<dim>::rebuild_row(const unsigned int,             \
-                                            const Visibility &,             \
-                                            const MLSShapeFunctions<dim> &, \
-                                            RowScratch &);                  \
-  template std::vector<unsigned int> Subdomain<dim>::rows_separated(        \
-    const std::vector<unsigned int> &, const Visibility &) const;           \
-  template void Subdomain<dim>::rebuild_rows(                               \
-    const std::vector<unsigned int> &, const Visibility &);                 \
-  template CSRRows<double> Subdomain<dim>::shape_values_at(                 \
-    const std::vector<dealii::Point<dim>> &,                                \
-    const std::vector<unsigned int> &,                                      \
+#define INSTANTIATE(dim)                                                        \
+  template bool Subdomain<dim>::within_limits(const Material::Tensor2 &)        \
+    const;                                                                      \
+  template bool Subdomain<dim>::due_for_rebasing(const Material::Tensor2 &)     \
+    const;                                                                      \
+  template std::vector<unsigned int> Subdomain<dim>::release(                   \
+    const std::vector<unsigned int> &);                                         \
+  template unsigned int              Subdomain<dim>::n_released() const;        \
+  template std::vector<unsigned int> Subdomain<dim>::particles_within(          \
+    const dealii::Point<dim> &, const double) const;                            \
+  template double Subdomain<dim>::max_support_radius() const;                   \
+  template typename Subdomain<dim>::Configuration                               \
+                Subdomain<dim>::reference_configuration() const;                \
+  template void Subdomain<dim>::visible_shape_values(                           \
+    const dealii::Point<dim> &,                                                 \
+    const dealii::Point<dim> &,                                                 \
+    const Configuration &,                                                      \
+    const unsigned int,                                                         \
+    const Visibility &,                                                         \
+    const MLSShapeFunctions<dim> &,                                             \
+    std::vector<index_type> &,                                                  \
+    std::vector<double> &) const;                                               \
+  template void Subdomain<dim>::shape_values_of(                                \
+    const dealii::Point<dim> &,                                                 \
+    const Configuration &,                                                      \
+    const unsigned int,                                                         \
+    const MLSShapeFunctions<dim> &,                                             \
+    std::vector<index_type> &,                                                  \
+    std::vector<double> &) const;                                               \
+  template void Subdomain<dim>::rebuild_row(                                    \
+    const unsigned int,                                                         \
+    const Visibility *,                                                         \
+    const std::vector<PointNodePair> &,                                         \
+    const MLSShapeFunctions<dim> &,                                             \
+    RowScratch &);                                                              \
+  template std::vector<std::vector<Subdomain<dim>::PointNodePair>>              \
+                Subdomain<dim>::hidden_pairs(const std::vector<unsigned int> &, \
+                               const PairTest &) const;           \
+  template void Subdomain<dim>::rebuild_rows(                                   \
+    const std::vector<unsigned int> &, const Visibility &);                     \
+  template void Subdomain<dim>::rebuild_rows(                                   \
+    const std::vector<unsigned int> &,                                          \
+    const std::vector<std::vector<PointNodePair>> &);                           \
+  template CSRRows<double> Subdomain<dim>::shape_values_at(                     \
+    const std::vector<dealii::Point<dim>> &,                                    \
+    const std::vector<unsigned int> &,                                          \
     const Visibility &) const;
     SPALL_INSTANTIATE(INSTANTIATE)
 #undef INSTANTIATE

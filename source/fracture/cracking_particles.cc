@@ -94,6 +94,7 @@ namespace Spall
       , particles(particles)
       , damage_index(damage_index)
       , cracked(particles.n_particles(), 0)
+      , hidden(particles.rebasing() ? 0 : particles.n_particles())
     {
       particles.set_deformation_limits(parameters.min_volume_ratio,
                                        parameters.max_volume_ratio,
@@ -141,20 +142,45 @@ namespace Spall
        * and the plane itself count as the positive side.
        */
       template <int dim>
+      double
+      signed_distance(const Crack<dim>         &crack,
+                      const index_type          J,
+                      const dealii::Point<dim> &XJ)
+      {
+        return (crack.particle == J) ? 0.0 : (XJ - crack.centre) * crack.normal;
+      }
+
+      /**
+       * crack_hides() with the signed distances @p d_J of the node and
+       * @p d_x of the point already known.
+       */
+      template <int dim>
+      bool
+      crack_hides(const Crack<dim>         &crack,
+                  const dealii::Point<dim> &XJ,
+                  const dealii::Point<dim> &x,
+                  const double              d_J,
+                  const double              d_x)
+      {
+        if ((d_J >= 0) == (d_x >= 0))
+          return false;
+        const double             t = d_J / (d_J - d_x);
+        const dealii::Point<dim> p = XJ + t * (x - XJ);
+        return (p - crack.centre).norm_square() <= crack.radius * crack.radius;
+      }
+
+      template <int dim>
       bool
       crack_hides(const Crack<dim>         &crack,
                   const index_type          J,
                   const dealii::Point<dim> &XJ,
                   const dealii::Point<dim> &x)
       {
-        const double d_J =
-          (crack.particle == J) ? 0.0 : (XJ - crack.centre) * crack.normal;
-        const double d_x = (x - crack.centre) * crack.normal;
-        if ((d_J >= 0) == (d_x >= 0))
-          return false;
-        const double             t = d_J / (d_J - d_x);
-        const dealii::Point<dim> p = XJ + t * (x - XJ);
-        return (p - crack.centre).norm_square() <= crack.radius * crack.radius;
+        return crack_hides(crack,
+                           XJ,
+                           x,
+                           signed_distance(crack, J, XJ),
+                           (x - crack.centre) * crack.normal);
       }
     } // namespace
 
@@ -321,20 +347,65 @@ namespace Spall
                        candidates.end());
       // Of the rows near a new crack, only those that it separates
       // change (cracks only hide nodes). The test is against the new
-      // cracks alone; re-based rows hold current neighbours and are all
-      // rebuilt.
+      // cracks alone, and the pairs they hide join those of the older
+      // cracks; re-based rows hold current neighbours and are all rebuilt.
       if (!particles.rebasing() && !candidates.empty())
         {
-          const auto &X     = particles.particles().position;
-          const auto  first = n_rebuilt;
-          candidates        = particles.rows_separated(
+          const auto  &X            = particles.particles().position;
+          const double reach_square = reach * reach;
+          // Each new crack within reach of the row: the side of each node
+          // and each point once, then the crossing of the pairs whose ends
+          // lie on opposite sides.
+          const auto found = particles.hidden_pairs(
             candidates,
-            [this, &X, first](const index_type J, const dealii::Point<dim> &x) {
-              for (unsigned int k = first; k < crack_list.size(); ++k)
-                if (crack_hides(crack_list[k], J, X[J], x))
-                  return false;
-              return true;
+            [&](
+              const unsigned int                                        i,
+              const std::vector<dealii::Point<dim>>                    &points,
+              const index_type                                         *nodes,
+              const unsigned int                                        n_nodes,
+              std::vector<typename EFG::Subdomain<dim>::PointNodePair> &pairs) {
+              std::vector<unsigned char> hides(points.size() * n_nodes, 0);
+              std::vector<double> d_node(n_nodes), d_point(points.size());
+              bool                any = false;
+              for (unsigned int k = n_rebuilt; k < crack_list.size(); ++k)
+                {
+                  const Crack<dim> &crack = crack_list[k];
+                  if ((X[i] - crack.centre).norm_square() > reach_square)
+                    continue;
+                  for (unsigned int n = 0; n < n_nodes; ++n)
+                    d_node[n] = signed_distance(crack, nodes[n], X[nodes[n]]);
+                  for (unsigned int p = 0; p < points.size(); ++p)
+                    d_point[p] = (points[p] - crack.centre) * crack.normal;
+                  for (unsigned int p = 0; p < points.size(); ++p)
+                    for (unsigned int n = 0; n < n_nodes; ++n)
+                      if (!hides[p * n_nodes + n] && crack_hides(crack,
+                                                                 X[nodes[n]],
+                                                                 points[p],
+                                                                 d_node[n],
+                                                                 d_point[p]))
+                        hides[p * n_nodes + n] = any = true;
+                }
+              if (any)
+                for (unsigned int p = 0; p < points.size(); ++p)
+                  for (unsigned int n = 0; n < n_nodes; ++n)
+                    if (hides[p * n_nodes + n])
+                      pairs.push_back(
+                        EFG::Subdomain<dim>::point_node_pair(p, nodes[n]));
             });
+          std::vector<unsigned int> separated;
+          for (std::size_t r = 0; r < candidates.size(); ++r)
+            if (!found[r].empty())
+              {
+                auto             &list   = hidden[candidates[r]];
+                const std::size_t middle = list.size();
+                list.insert(list.end(), found[r].begin(), found[r].end());
+                std::inplace_merge(list.begin(),
+                                   list.begin() + middle,
+                                   list.end());
+                list.erase(std::unique(list.begin(), list.end()), list.end());
+                separated.push_back(candidates[r]);
+              }
+          candidates.swap(separated);
         }
       rows.insert(rows.end(), candidates.begin(), candidates.end());
       // A re-based row holds the nodes near its particle now, which may
@@ -349,7 +420,12 @@ namespace Spall
       std::sort(rows.begin(), rows.end());
       rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
       if (!rows.empty())
-        particles.rebuild_rows(rows, visibility());
+        {
+          if (particles.rebasing())
+            particles.rebuild_rows(rows, visibility());
+          else
+            particles.rebuild_rows(rows, hidden);
+        }
       return rows;
     }
 
@@ -363,8 +439,9 @@ namespace Spall
       std::uint64_t n = cracked.size(), n_bins = bins.size();
       archive.expect(n, "another number of particles");
       archive.expect(n_bins, "another crack grid");
-      archive(crack_list, n_rebuilt, cracked, newly_released, bins);
+      archive(crack_list, n_rebuilt, cracked, newly_released, bins, hidden);
       if (archive.loading() && (cracked.size() != n || bins.size() != n_bins ||
+                                (!hidden.empty() && hidden.size() != n) ||
                                 n_rebuilt > crack_list.size()))
         throw Checkpoint::Error("the crack records are inconsistent");
     }

@@ -91,6 +91,14 @@ FAULTS = [
      "nodal_force[touched[k]] = touched_force[k];",
      "nodal_force[touched[k]] = 0.5 * touched_force[k];",
      "checkpoint: the contact forces of the last step restored halved"),
+    ("hidden-pairs-forgotten", "source/fracture/cracking_particles.cc",
+     "const std::size_t middle = list.size();",
+     "list.clear(); const std::size_t middle = 0;",
+     "cracking: a row rebuilt for a new crack forgets the pairs older cracks hide"),
+    ("checkpoint-hidden-pairs", "source/fracture/cracking_particles.cc",
+     "archive(crack_list, n_rebuilt, cracked, newly_released, bins, hidden);",
+     "archive(crack_list, n_rebuilt, cracked, newly_released, bins);",
+     "checkpoint: the pairs the cracks hide not saved (a resumed run rebuilds rows without them)"),
 ]
 
 

@@ -215,17 +215,53 @@ namespace Spall
                         const Visibility                &visible);
 
       /**
-       * Of the particles @p candidates, those whose row pairs one of its
-       * cell points with one of its nodes that @p visible hides (ascending,
-       * as given): with @p visible testing the new cracks only, the rows a
-       * new crack changes. Cracks only hide, so a row none of whose pairs
-       * a new crack separates has the same visible nodes at every point
-       * and would be rebuilt to the same shape functions. Without
-       * re-basing (the rows' nodes are then their reference neighbours).
+       * A (point, node) pair of a row: the index of the point among the
+       * row's cell points in the upper 32 bits (0: the particle itself,
+       * 1 + k: its k-th cell-face point), the node in the lower 32.
        */
-      std::vector<unsigned int>
-      rows_separated(const std::vector<unsigned int> &candidates,
-                     const Visibility                &visible) const;
+      using PointNodePair = std::uint64_t;
+
+      static PointNodePair
+      point_node_pair(const unsigned int point, const index_type node)
+      {
+        return (PointNodePair(point) << 32) | node;
+      }
+
+      /**
+       * The test of hidden_pairs() for one row: called with the row's
+       * particle, its cell points (numbered as in PointNodePair) and its
+       * nodes (@p n_nodes of them, ascending), it appends the pairs it
+       * hides to the last argument, ascending.
+       */
+      using PairTest =
+        std::function<void(const unsigned int                     particle,
+                           const std::vector<dealii::Point<dim>> &points,
+                           const index_type                      *nodes,
+                           const unsigned int                     n_nodes,
+                           std::vector<PointNodePair>            &hidden)>;
+
+      /**
+       * For each of @p candidates, the pairs of its row (each of its cell
+       * points with each node of its row) that @p test hides, ascending;
+       * empty where it hides none. With @p test testing the new cracks
+       * only, a row with an empty list is one no new crack changes: cracks
+       * only hide, so its points see the same nodes and it would be rebuilt
+       * to the same shape functions. Without re-basing (the rows' nodes are
+       * then their reference neighbours).
+       */
+      std::vector<std::vector<PointNodePair>>
+      hidden_pairs(const std::vector<unsigned int> &candidates,
+                   const PairTest                  &test) const;
+
+      /**
+       * rebuild_rows() without re-basing, with the visibility given by the
+       * pairs it hides: @p hidden[i] (ascending) holds every pair of row i
+       * that a crack hides, the union of hidden_pairs() over the cracks so
+       * far. The same rows as rebuild_rows() with a Visibility that hides
+       * exactly these pairs, without a single crack test.
+       */
+      void rebuild_rows(const std::vector<unsigned int> &particles,
+                        const std::vector<std::vector<PointNodePair>> &hidden);
 
       /** Whether the rows are re-based on large deformation. */
       bool
@@ -612,11 +648,28 @@ namespace Spall
                                 std::vector<index_type>      &nodes,
                                 std::vector<double>          &values) const;
 
-      /** Recompute row @p i in place (rebuild_rows() without re-basing). */
-      void rebuild_row(const unsigned int            i,
-                       const Visibility             &visible,
-                       const MLSShapeFunctions<dim> &mls,
-                       RowScratch                   &scratch);
+      /**
+       * The second half of visible_shape_values(): the shape functions at
+       * @p x of the (visible, not released) @p nodes, with its fallbacks
+       * (Shepard functions, then the node @p own alone).
+       */
+      void shape_values_of(const dealii::Point<dim>     &x,
+                           const Configuration          &config,
+                           const unsigned int            own,
+                           const MLSShapeFunctions<dim> &mls,
+                           std::vector<index_type>      &nodes,
+                           std::vector<double>          &values) const;
+
+      /**
+       * Recompute row @p i in place (rebuild_rows() without re-basing),
+       * with the nodes that @p visible hides left out or, where @p visible
+       * is null, those of the pairs @p hidden (ascending).
+       */
+      void rebuild_row(const unsigned int                i,
+                       const Visibility                 *visible,
+                       const std::vector<PointNodePair> &hidden,
+                       const MLSShapeFunctions<dim>     &mls,
+                       RowScratch                       &scratch);
 
       /** Re-base the rows of @p particles (rebuild_rows() with re-basing). */
       void rebase_rows(const std::vector<unsigned int> &particles,

@@ -172,6 +172,15 @@ namespace Spall
       std::vector<unsigned char> cracked;
       std::vector<unsigned int>  newly_released;
       /**
+       * Without re-basing: for each particle, the (point, node) pairs of
+       * its row that a crack hides (EFG::Subdomain::PointNodePair,
+       * ascending), found once, when the crack was new, so that a rebuild
+       * tests no crack. Empty for most rows; with re-basing unused (a
+       * re-based row's nodes change).
+       */
+      std::vector<std::vector<typename EFG::Subdomain<dim>::PointNodePair>>
+        hidden;
+      /**
        * Cracks by bin: a uniform grid of edge bin_edge over the particles'
        * reference bounding box, each crack listed in the bin of its centre.
        * A crack can hide node J from point x only if its centre lies within
