@@ -64,3 +64,14 @@ set_tests_properties(stochastic/random_field_scene PROPERTIES TIMEOUT 120)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/CMakeLists.txt)
   add_subdirectory(scenes)
 endif()
+
+# Issue 13's damage must-show at half the spacing too (the notched plate and
+# the spalled block as efg, fe and coupled at h and h/2, each within 10 % of
+# the others and of itself at h/2): benchmarks/damage_consistency.py --check,
+# about 5 minutes on one thread, so label long. The coarse half of it is
+# coupling/damage_consistency.
+add_test(NAME coupling/damage_consistency_half
+  COMMAND ${SPALL_PYTHON3} ${CMAKE_SOURCE_DIR}/benchmarks/damage_consistency.py
+          --binary $<TARGET_FILE:spall-bin> --check)
+set_tests_properties(coupling/damage_consistency_half PROPERTIES
+  LABELS long TIMEOUT 1800)
