@@ -93,6 +93,6 @@ spall_benchmark(slab_coupled_vs_pure slab_coupled_vs_pure ${Python3_EXECUTABLE}
 spall_benchmark(curved_zone curved_zone ${Python3_EXECUTABLE} --smoke)
 # Issue 13's damage must-show (dissipated energy of efg, fe and coupled, at h
 # and h/2, for the notched plate and the spalled block): the smoke run at
-# twice each scene's spacing and a fifth of its time, with the plot.
+# each scene's spacing to a fifth of its time, with the plot.
 spall_benchmark(damage_consistency damage_consistency "${SPALL_PLOT_PYTHON}"
   --smoke --csv damage_consistency.csv --plot damage_consistency.png)

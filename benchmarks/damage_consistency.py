@@ -23,9 +23,10 @@ Exit status 1 if it does not (with --check).
       [--csv FILE] [--plot FILE.png] [--keep DIR] [--check] [--smoke]
 
 --set goes to every run (e.g. 'Material/Viscous damage/Softening law=seed').
---smoke (ctest benchmarks/damage_consistency): each scene at twice its
-spacing and a fifth of its time, so that every line runs in seconds; its
-numbers measure nothing.
+--smoke (ctest benchmarks/damage_consistency): each scene at its spacing
+to a fifth of its time, so that every line runs in seconds; its numbers
+measure nothing. (At twice the spacing the block's FE run stops on the
+energy balance guard: 1 cm cells do not resolve the pulse's 2 us ramps.)
 """
 import argparse, csv, json, os, subprocess, sys, tempfile, time
 
@@ -90,7 +91,7 @@ def main():
             sets = list(a.sets)
             spacings = [h0] if a.no_half else [h0, h0 / 2]
             if a.smoke:
-                spacings = [2 * h0]
+                spacings = [h0]
                 sets += ['Time/End time=%g' % (end / 5)]
             for h in spacings:
                 for d in DISCRETIZATIONS:
