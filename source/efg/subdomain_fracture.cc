@@ -456,33 +456,45 @@ namespace Spall
             return rebased[i] != 0;
           }))
         now = current_configuration();
-      const Configuration     reference = reference_configuration();
-      CSRRows<double>         rows;
-      std::vector<index_type> nodes;
-      std::vector<double>     values;
+      const Configuration reference = reference_configuration();
+      // Each point on its own (on all threads), then the rows in order.
+      std::vector<std::vector<index_type>> point_nodes(x.size());
+      std::vector<std::vector<double>>     point_values(x.size());
+      tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, x.size(), 16),
+        [&](const tbb::blocked_range<std::size_t> &range) {
+          for (std::size_t r = range.begin(); r < range.end(); ++r)
+            {
+              std::vector<index_type> &nodes  = point_nodes[r];
+              std::vector<double>     &values = point_values[r];
+              if (is_released(owner[r]))
+                {
+                  nodes.assign(1, owner[r]);
+                  values.assign(1, 1.0);
+                }
+              else if (parameters.rebasing && rebased[owner[r]])
+                visible_shape_values(current_image(owner[r], x[r], now),
+                                     x[r],
+                                     now.view(),
+                                     owner[r],
+                                     visible,
+                                     mls,
+                                     nodes,
+                                     values);
+              else
+                visible_shape_values(
+                  x[r], x[r], reference, owner[r], visible, mls, nodes, values);
+            }
+        });
+      CSRRows<double> rows;
       for (std::size_t r = 0; r < x.size(); ++r)
         {
-          if (is_released(owner[r]))
-            {
-              nodes.assign(1, owner[r]);
-              values.assign(1, 1.0);
-            }
-          else if (parameters.rebasing && rebased[owner[r]])
-            visible_shape_values(current_image(owner[r], x[r], now),
-                                 x[r],
-                                 now.view(),
-                                 owner[r],
-                                 visible,
-                                 mls,
-                                 nodes,
-                                 values);
-          else
-            visible_shape_values(
-              x[r], x[r], reference, owner[r], visible, mls, nodes, values);
-          rows.node.insert(rows.node.end(), nodes.begin(), nodes.end());
+          rows.node.insert(rows.node.end(),
+                           point_nodes[r].begin(),
+                           point_nodes[r].end());
           rows.coefficient.insert(rows.coefficient.end(),
-                                  values.begin(),
-                                  values.end());
+                                  point_values[r].begin(),
+                                  point_values[r].end());
           rows.start.push_back(rows.node.size());
         }
       return rows;
