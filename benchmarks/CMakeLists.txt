@@ -88,6 +88,8 @@ spall_benchmark(oblique_reflection oblique_reflection ${Python3_EXECUTABLE}
   --angles 30 --waves P --spacing 0.02)
 spall_benchmark(slab_coupled_vs_pure slab_coupled_vs_pure ${Python3_EXECUTABLE}
   --smoke)
+spall_benchmark(slab_coupled_vs_pure_probe_line slab_coupled_vs_pure
+  ${Python3_EXECUTABLE} --probe-line --spacing 0.01 --smoke)
 # Issue 13's block-with-hole must-show (curved zone, probes inside and
 # outside it, against a pure-FE reference): 2 cm cells, one refinement, 30 us.
 spall_benchmark(curved_zone curved_zone ${Python3_EXECUTABLE} --smoke)

@@ -15,6 +15,15 @@ against fe. About a minute in all.
 
 --smoke (ctest benchmarks/slab_coupled_vs_pure): the slab at 2 cm cells to
 30 us, so that every line runs in seconds; its numbers measure nothing.
+
+--probe-line [--spacing H] [--threads N] instead runs coupled, efg and fe
+at the spacing H (default 5 mm) with six probes on particle columns of the
+2.5 mm lattice (five on the back face from r = 1.1 to 8.1 cm, one at
+mid-depth on the axis: on a corner of the symmetry planes a back-face point
+is covered by four particle supports at 2.5 mm, too few for the linear
+basis) and prints, per probe, the largest difference over the run of each
+pair as a fraction of fe's peak |v_z| there. At 2.5 mm (1,036,800 cells)
+the three runs take about 12 minutes on 2 cores and 5 GB.
 """
 import argparse, json, os, subprocess, sys, tempfile
 
@@ -32,7 +41,13 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('--binary', default=os.path.join(ROOT, 'build', 'spall'))
     ap.add_argument('--smoke', action='store_true')
+    ap.add_argument('--probe-line', action='store_true')
+    ap.add_argument('--spacing', type=float, default=0.005)
+    ap.add_argument('--threads', type=int, default=1)
     a = ap.parse_args()
+    if a.probe_line:
+        probe_line(a)
+        return
     smoke = ['Geometry/Particle spacing=0.02', 'Time/End time=6e-5'] if a.smoke else []
     r = {}
     with tempfile.TemporaryDirectory() as scratch:
@@ -66,6 +81,43 @@ def main():
         d = difference(a_, b_)
         print('max |%s - %s| over the run: %.4f m/s = %.1f %% of the fe peak'
               % (a_, b_, d, 100 * d / peak))
+
+
+PROBES = [(0.01125, 0.00125, 0.18), (0.02125, 0.01125, 0.18), (0.03125, 0.02125, 0.18),
+          (0.04125, 0.00125, 0.18), (0.08125, 0.00125, 0.18), (0.00125, 0.00125, 0.09)]
+
+
+def probe_line(a):
+    sets = ['Geometry/Particle spacing=%g' % a.spacing,
+            'Output/Probe points=' + '; '.join('%g, %g, %g' % p for p in PROBES)]
+    if a.smoke:
+        sets += ['Time/End time=6e-5']
+    r = {}
+    with tempfile.TemporaryDirectory() as scratch:
+        for name in ['coupled', 'efg', 'fe']:
+            out = os.path.join(scratch, name)
+            args = [a.binary, SCENE, '--threads', str(a.threads)]
+            for s in ['Output/Write particles=false', 'Output/Write FE mesh=false',
+                      'Output/Output interval=0', 'Output/Test mode=true',
+                      'Output/Output directory=' + out, 'Discretization=' + name] + sets:
+                args += ['--set', s]
+            subprocess.run(args, check=True, stdout=subprocess.DEVNULL)
+            r[name] = read_csv(os.path.join(out, 'probes.csv'))
+    print('spacing %g m; largest difference of v_z over the run, %% of the fe peak at the probe'
+          % a.spacing)
+    print('probe (x, y, z) [m]            fe peak [m/s]  efg-fe  coupled-fe  coupled-efg')
+    for k, p in enumerate(PROBES):
+        c = 'p%d_vz' % k
+        t = r['fe']['time']
+        peak = max(abs(v) for v in r['fe'][c])
+        if not peak > 0:
+            sys.exit('the wave has not reached probe %d' % k)
+
+        def diff(x, y):
+            return 100 * max(abs(interpolate(r[x]['time'], r[x][c], tt) -
+                                 interpolate(r[y]['time'], r[y][c], tt)) for tt in t) / peak
+        print('(%.5f, %.5f, %.3f)  %12.4f  %5.1f %%  %8.1f %%  %9.1f %%'
+              % (p + (peak, diff('efg', 'fe'), diff('coupled', 'fe'), diff('coupled', 'efg'))))
 
 
 if __name__ == '__main__':
