@@ -32,6 +32,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -592,6 +593,53 @@ namespace Spall
       impl->apply(impl->src, impl->dst, dt, probe);
       if (n_bytes > 0)
         std::memcpy(force, impl->dst.begin(), n_bytes);
+    }
+
+
+
+    template <int dim>
+    double
+    Subdomain<dim>::max_strength_ratio(const Material::Interface &material,
+                                       Point<dim>                &where) const
+    {
+      double             largest = -std::numeric_limits<double>::infinity();
+      std::size_t        at      = 0;
+      const unsigned int L       = impl->n_lanes;
+      const std::size_t  n_lanes = impl->F.size() / impl->n_q;
+      for (std::size_t bl = 0; bl < n_lanes; ++bl)
+        {
+          if (impl->cell_of_lane[bl] < 0)
+            continue;
+          const std::size_t b = bl / L, l = bl % L;
+          // The far field proper: not the overlap band (alpha < 1), whose
+          // load the particles share.
+          if (impl->cell_weight &&
+              impl->cell_weight(
+                impl->matrix_free.get_cell_iterator(b, l)->center()) < 1.0)
+            continue;
+          for (unsigned int q = 0; q < impl->n_q; ++q)
+            {
+              const std::size_t p = (b * impl->n_q + q) * L + l;
+              const double      r = material.strength_ratio(impl->F[p]);
+              if (r > largest)
+                {
+                  largest = r;
+                  at      = p;
+                }
+            }
+        }
+      Point<dim> here;
+      if (largest > -std::numeric_limits<double>::infinity())
+        here =
+          impl->matrix_free.get_cell_iterator(at / (impl->n_q * L), at % L)
+            ->center();
+      const auto global =
+        Utilities::MPI::min_max_avg(largest, impl->communicator);
+      where =
+        Utilities::MPI::broadcast(impl->communicator, here, global.max_index);
+      return global.max > -std::numeric_limits<double>::infinity()
+               ? global.max
+               : std::numeric_limits<double>::quiet_NaN();
     }
 
 

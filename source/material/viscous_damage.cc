@@ -80,6 +80,20 @@ namespace Spall
         throw InputError(entry, message.str());
       }
 
+      /** eps = sym(R^T F) - I, the corotational strain of F = R U. */
+      Tensor2
+      corotational_strain(const Tensor2 &F, const Tensor2 &R)
+      {
+        const Tensor2 U = dealii::transpose(R) * F;
+        Tensor2       e;
+        for (unsigned int i = 0; i < 3; ++i)
+          for (unsigned int j = 0; j < 3; ++j)
+            e[i][j] = 0.5 * (U[i][j] + U[j][i]) - (i == j ? 1. : 0.);
+        return e;
+      }
+
+
+
       /**
        * Largest eigenvalue of the symmetric deviator s (entries d.., second
        * invariant J2), accurate to round-off also when it is a double root
@@ -608,6 +622,15 @@ namespace Spall
 
 
     double
+    ViscousDamage::strength_ratio(const Tensor2 &F) const
+    {
+      check_not_inverted(F, model_name, no_index);
+      return equivalent_strain(corotational_strain(F, polar_rotation(F))) / e0;
+    }
+
+
+
+    double
     ViscousDamage::snap_back_length() const
     {
       const double ft = params.tensile_strength;
@@ -766,16 +789,7 @@ namespace Spall
 
           double *state = batch.state + q * n_state;
 
-          // eps = sym(R^T F) - I.
-          const auto strain = [](const Tensor2 &G, const Tensor2 &Q) {
-            const Tensor2 U = dealii::transpose(Q) * G;
-            Tensor2       e;
-            for (unsigned int i = 0; i < 3; ++i)
-              for (unsigned int j = 0; j < 3; ++j)
-                e[i][j] = 0.5 * (U[i][j] + U[j][i]) - (i == j ? 1. : 0.);
-            return e;
-          };
-          const Tensor2 eps = strain(F, R);
+          const Tensor2 eps = corotational_strain(F, R);
 
           const double kappa_old = state[0];
           const double kappa_max = std::max(kappa_old, equivalent_strain(eps));
@@ -830,8 +844,8 @@ namespace Spall
                 {
                   const Tensor2 &G = batch.F_old[q];
                   const Tensor2  Q = polar_rotation(G);
-                  Y_old =
-                    energy_release_rate(strain(G, Q), contract(Q, G) - 3.);
+                  Y_old = energy_release_rate(corotational_strain(G, Q),
+                                              contract(Q, G) - 3.);
                 }
               state[w_index] += 0.5 * (Y_old + Y_new) * (D - state[1]);
             }

@@ -1062,6 +1062,17 @@ namespace Spall
 
 
   template <int dim>
+  double
+  Model<dim>::far_field_strength_ratio(dealii::Point<dim> &where) const
+  {
+    if (!fe_domain || !particle_domain)
+      return std::numeric_limits<double>::quiet_NaN();
+    return fe_domain->max_strength_ratio(material, where);
+  }
+
+
+
+  template <int dim>
   std::string
   Model<dim>::describe_node(const unsigned int i) const
   {

@@ -98,7 +98,12 @@ namespace Spall
     // what followed and goes on from there.
     statistics_size = statistics ? statistics->size() : statistics_size;
     probe_file_size = probe_file ? probe_file->size() : probe_file_size;
-    archive(statistics_size, probe_file_size, n_outputs, next_output, impact);
+    archive(statistics_size,
+            probe_file_size,
+            n_outputs,
+            next_output,
+            impact,
+            far_field);
     pvd.checkpoint(archive);
 
     integrator->checkpoint(archive);

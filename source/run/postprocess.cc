@@ -4,6 +4,7 @@
 
 #include <spall/base/deterministic_sum.h>
 #include <spall/base/memory.h>
+#include <spall/base/point_string.h>
 #include <spall/output/atomic_file.h>
 #include <spall/output/summary_json.h>
 #include <spall/run/simulation.h>
@@ -151,13 +152,41 @@ namespace Spall
 
   template <int dim>
   void
+  Simulation<dim>::record_far_field()
+  {
+    dealii::Point<dim> where;
+    const double       ratio = model->far_field_strength_ratio(where);
+    if (!(ratio > far_field.max_strength_ratio))
+      return;
+    // Once, when it first passes the threshold.
+    if (ratio > 1 && !(far_field.max_strength_ratio > 1))
+      warnings_out << "spall: warning: at t = " << integrator->clock().t
+                   << " s the far field (FE) at " << point_string(where)
+                   << " has reached " << ratio
+                   << " times the damage threshold of the zone's material: "
+                      "damage has left the particle zone, where the FE far "
+                      "field can neither crack nor release; enlarge the "
+                      "zone (Coupling) if that matters "
+                      "(summary.json: far_field)\n";
+    far_field.max_strength_ratio = ratio;
+    far_field.where              = where;
+    far_field.time               = integrator->clock().t;
+  }
+
+
+
+  template <int dim>
+  void
   Simulation<dim>::postprocess(const bool last)
   {
     record_impact();
     const double t = integrator->clock().t;
     if (integrator->clock().step % output_parameters.statistics_every == 0 ||
         last)
-      write_statistics();
+      {
+        write_statistics();
+        record_far_field();
+      }
     if (t >= next_output * (1 - 1e-12) || last)
       {
         write_output(t);
@@ -315,6 +344,17 @@ namespace Spall
     summary.set("stable_time_step", integrator->stable_time_step);
     // The guards' quantities: the fastest node of the run and the limit.
     summary.set("max_speed", integrator->max_speed());
+    if (far_field.max_strength_ratio >= 0)
+      {
+        // Only in a coupled run whose zone material has a threshold.
+        Output::JsonObject record;
+        record.set("max_strength_ratio", far_field.max_strength_ratio);
+        record.set("position",
+                   std::vector<double>(far_field.where.begin_raw(),
+                                       far_field.where.end_raw()));
+        record.set("time", far_field.time);
+        summary.set("far_field", record);
+      }
     summary.set("speed_limit", integrator->speed_limit());
     summary.set("kinetic_energy", e.kinetic);
     const auto  *contact        = model->projectile_contact();

@@ -1297,3 +1297,37 @@ TEST(ViscousDamage, TensileStrengthPerPoint)
   EXPECT_THROW(elastic_only->vary_per_point("Tensile strength"),
                Spall::InputError);
 }
+
+
+
+// The strength ratio a coupled run asks of the zone's material about the far
+// field: kappa/e0 of the corotational strain, 1 at a uniaxial stress ft and
+// proportional to the strain (kappa is homogeneous of degree one), in any
+// rotated frame; and NaN for a material without a threshold.
+TEST(ViscousDamage, StrengthRatioIsOneAtTheTensileStrength)
+{
+  const auto   model = make(Preset::hanchak_48MPa, all_on);
+  const auto  &p     = model->parameters();
+  const double x     = p.tensile_strength / p.youngs_modulus;
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> uniform(-1., 1.);
+  for (const double scale : {1., 0.5, 3.})
+    for (int sample = 0; sample < 10; ++sample)
+      {
+        Tensor2 U;
+        U[0][0] = 1. + scale * x;
+        U[1][1] = U[2][2] = 1. - p.poissons_ratio * scale * x;
+        const Tensor2 Q =
+          rotation(dealii::Tensor<1, 3>(
+                     {uniform(random), uniform(random), uniform(random)}),
+                   3. * uniform(random));
+        EXPECT_NEAR(model->strength_ratio(Q * U), scale, 1e-9 * scale)
+          << "scale " << scale;
+      }
+  Tensor2 I;
+  for (unsigned int d = 0; d < 3; ++d)
+    I[d][d] = 1.;
+  EXPECT_EQ(model->strength_ratio(I), 0.);
+  const LinearElastic elastic;
+  EXPECT_TRUE(std::isnan(elastic.strength_ratio(I)));
+}

@@ -1168,3 +1168,34 @@ spall_cli_test(ill_conditioned_supports_warn
 add_test(NAME cli/ill_conditioned_supports_larger_dilation
   COMMAND sh -c "! ${BIN} --validate ${CMAKE_SOURCE_DIR}/parameter_files/block-with-hole-curved-coupled.prm --threads 1 --set Discretization=efg --set 'Geometry/Mesh/Mesh size=0.02' --set 'Geometry/Mesh/Parameters=q=1.21' --set EFG/Dilation=2 2>&1 | grep -q 'EFG/Dilation: the stable'")
 set_tests_properties(cli/ill_conditioned_supports_larger_dilation PROPERTIES LABELS cli)
+
+# A coupled run reports how far damage reached beyond its particle zone
+# (summary.json far_field, the zone material's strength ratio at the FE
+# points outside the band): the 48 MPa axisymmetric scene at 5 mm and
+# 434 m/s damages its far field within 60 us (ratio > 1, with the warning);
+# stopped at 5 us, before the waves reach the zone's edge, the far field is
+# still below the threshold (no warning); pure FE (no zone) reports none.
+spall_cli_test(far_field_strength_ratio
+  --stderr [=[^spall: warning: at t = .* the far field \(FE\) at \(.*\) has reached .* times the damage threshold of the zone's material]=]
+  -- bash -c [=[set -e
+bin=$0 scene=$1
+run() {
+  out=$1
+  shift
+  "$bin" "$scene" --set "Geometry/Mesh/Mesh size=0.005" --set "Output/Test mode=true" --set "Output/Write particles=false" --set "Output/Write FE mesh=false" --set "Output/Output interval=0" --set "Output/Output directory=$out" "$@"
+}
+run late --set "Time/End time=6e-5"
+run early --set "Time/End time=5e-6" 2> early.err
+run fe --set "Discretization=fe" --set "Effects/Cracking=false" --set "Effects/Contact=false" --set "Time/End time=5e-6"
+! grep -q "far field" early.err
+python3 - <<'END'
+import json
+late = json.load(open('late/summary.json'))['far_field']
+early = json.load(open('early/summary.json'))['far_field']
+assert late['max_strength_ratio'] > 1, late
+assert 0 <= early['max_strength_ratio'] < 1, early
+assert late['position'][0] > 0.075, late   # outside the zone (x < 0.075)
+assert "far_field" not in json.load(open("fe/summary.json"))
+print('far field ratio: %.3g at %s, %.3g s, early %.3g' % (late['max_strength_ratio'], late['position'], late['time'], early['max_strength_ratio']))
+END]=]
+  ${BIN} ${CMAKE_SOURCE_DIR}/parameter_files/hanchak-48MPa-axisymmetric-coupled.prm)

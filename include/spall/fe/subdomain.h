@@ -118,6 +118,16 @@ namespace Spall
        */
       double max_wave_speed(dealii::Point<dim> *where = nullptr) const;
 
+      /**
+       * Largest Material::Interface::strength_ratio() of @p material at
+       * the deformation of the quadrature points of the cells with energy
+       * weight 1 (not the overlap band), over all ranks (NaN where
+       * @p material has no threshold); and into @p where the centre of the
+       * cell where it is (on every rank). Collective.
+       */
+      double max_strength_ratio(const Material::Interface &material,
+                                dealii::Point<dim>        &where) const;
+
       /** Physical volume of the mesh (2 pi r dA axisymmetric), all ranks. */
       double total_volume() const;
 

@@ -8,6 +8,7 @@
 #include <spall/base/plausibility.h>
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -154,6 +155,19 @@ namespace Spall
        * Largest wave speed of the undeformed virgin material. Units: m/s.
        */
       double reference_wave_speed() const;
+
+      /**
+       * How far the deformation @p F (of this material, virgin) is from
+       * where it starts to fail: 1 at its damage threshold, below 1 short
+       * of it. NaN (the default) for a material without a threshold. A
+       * coupled run asks the zone's material about the far field's points
+       * (summary.json's far_field.max_strength_ratio). Dimensionless.
+       */
+      virtual double
+      strength_ratio(const Tensor2 & /*F*/) const
+      {
+        return std::numeric_limits<double>::quiet_NaN();
+      }
 
       /**
        * Names of the effects of subsection "Effects" that this model can

@@ -192,6 +192,13 @@ namespace Spall
        */
       double wave_speed(const Tensor2 &F, const double *state) const override;
 
+      /**
+       * kappa(eps)/e0 of the corotational strain of @p F: 1 where a virgin
+       * point starts to damage (whether or not damage is on), with the
+       * scene's tensile strength.
+       */
+      double strength_ratio(const Tensor2 &F) const override;
+
       /** The parameters as read (preset values with overrides). */
       const Parameters &
       parameters() const

@@ -207,6 +207,16 @@ namespace Spall
      */
     double max_wave_speed(dealii::Point<dim> *where = nullptr) const;
 
+    /**
+     * In a coupled model: the far field's (the FE's) largest strength
+     * ratio (outside the overlap band) with respect to the material of the
+     * particle zone
+     * (Material::Interface::strength_ratio()), and where it is (an FE
+     * cell's centre). NaN without FE or particles or when the material has
+     * no threshold. Collective.
+     */
+    double far_field_strength_ratio(dealii::Point<dim> &where) const;
+
     /** Velocity constraints (boundary conditions and coupling). */
     const Constraints::VelocityConstraints<dim> &
     constraints() const

@@ -183,6 +183,21 @@ namespace Spall
       /** Whether the projectile's base has passed the back face. */
       bool perforated = false;
     } impact;
+
+    /**
+     * In a coupled run whose zone material has a damage threshold: the far
+     * field's largest strength ratio at the statistics rows so far
+     * (Model::far_field_strength_ratio()), where and when.
+     */
+    struct FarFieldRecord
+    {
+      double             max_strength_ratio = -1;
+      dealii::Point<dim> where;
+      double             time = 0;
+    } far_field;
+
+    /** Update far_field at the current level (collective). */
+    void record_far_field();
   };
 } // namespace Spall
 
