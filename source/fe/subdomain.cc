@@ -621,7 +621,7 @@ namespace Spall
             {
               const std::size_t p = (b * impl->n_q + q) * L + l;
               const double      r = material.strength_ratio(impl->F[p]);
-              if (r > largest)
+              if (!std::isnan(r) && r > largest)
                 {
                   largest = r;
                   at      = p;

@@ -1065,7 +1065,13 @@ namespace Spall
   double
   Model<dim>::far_field_strength_ratio(dealii::Point<dim> &where) const
   {
-    if (!fe_domain || !particle_domain)
+    // A material without a threshold (NaN for the virgin state) costs no
+    // pass over the far field.
+    Material::Tensor2 identity;
+    for (unsigned int d = 0; d < 3; ++d)
+      identity[d][d] = 1;
+    if (!fe_domain || !particle_domain ||
+        std::isnan(material.strength_ratio(identity)))
       return std::numeric_limits<double>::quiet_NaN();
     return fe_domain->max_strength_ratio(material, where);
   }

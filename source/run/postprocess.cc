@@ -12,6 +12,7 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 
@@ -156,7 +157,7 @@ namespace Spall
   {
     dealii::Point<dim> where;
     const double       ratio = model->far_field_strength_ratio(where);
-    if (!(ratio > far_field.max_strength_ratio))
+    if (std::isnan(ratio) || !(ratio > far_field.max_strength_ratio))
       return;
     // Once, when it first passes the threshold.
     if (ratio > 1 && !(far_field.max_strength_ratio > 1))
