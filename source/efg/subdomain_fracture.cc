@@ -401,16 +401,7 @@ namespace Spall
           rebase_rows(particles, visible);
           return;
         }
-      const MLSShapeFunctions<dim> mls(
-        Kernel{parameters.kernel, parameters.exponential_shape});
-      tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, particles.size(), 16),
-        [&](const tbb::blocked_range<std::size_t> &range) {
-          RowScratch                       scratch;
-          const std::vector<PointNodePair> none;
-          for (std::size_t r = range.begin(); r < range.end(); ++r)
-            rebuild_row(particles[r], &visible, none, mls, scratch);
-        });
+      rebuild_rows_in_place(particles, &visible, nullptr);
     }
 
 
@@ -424,15 +415,31 @@ namespace Spall
       Assert(search, dealii::ExcMessage("enable_fracture() before setup()"));
       Assert(!parameters.rebasing, dealii::ExcNotImplemented());
       AssertDimension(hidden.size(), n_particles());
+      rebuild_rows_in_place(particles, nullptr, &hidden);
+    }
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::rebuild_rows_in_place(
+      const std::vector<unsigned int>               &particles,
+      const Visibility                              *visible,
+      const std::vector<std::vector<PointNodePair>> *hidden)
+    {
       const MLSShapeFunctions<dim> mls(
         Kernel{parameters.kernel, parameters.exponential_shape});
       tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, particles.size(), 16),
         [&](const tbb::blocked_range<std::size_t> &range) {
-          RowScratch scratch;
+          RowScratch                       scratch;
+          const std::vector<PointNodePair> none;
           for (std::size_t r = range.begin(); r < range.end(); ++r)
-            rebuild_row(
-              particles[r], nullptr, hidden[particles[r]], mls, scratch);
+            rebuild_row(particles[r],
+                        visible,
+                        hidden ? (*hidden)[particles[r]] : none,
+                        mls,
+                        scratch);
         });
     }
 
@@ -547,6 +554,10 @@ namespace Spall
   template void Subdomain<dim>::rebuild_rows(                                   \
     const std::vector<unsigned int> &,                                          \
     const std::vector<std::vector<PointNodePair>> &);                           \
+  template void Subdomain<dim>::rebuild_rows_in_place(                          \
+    const std::vector<unsigned int> &,                                          \
+    const Visibility *,                                                         \
+    const std::vector<std::vector<PointNodePair>> *);                           \
   template CSRRows<double> Subdomain<dim>::shape_values_at(                     \
     const std::vector<dealii::Point<dim>> &,                                    \
     const std::vector<unsigned int> &,                                          \

@@ -287,6 +287,22 @@ namespace
           }
       }
   }
+
+  /** Subsection Stochastic parsed with the entries @p entries set. */
+  Spall::Stochastic::Parameters
+  parse_stochastic(
+    const std::vector<std::pair<std::string, std::string>> &entries)
+  {
+    dealii::ParameterHandler prm;
+    Spall::Stochastic::Parameters::declare_parameters(prm);
+    prm.enter_subsection("Stochastic");
+    for (const auto &[entry, value] : entries)
+      prm.set(entry, value);
+    prm.leave_subsection();
+    Spall::Stochastic::Parameters p;
+    p.parse_parameters(prm);
+    return p;
+  }
 } // namespace
 
 
@@ -294,16 +310,9 @@ namespace
 TEST(Sampler, ParametersParsedAndRefused)
 {
   const auto parse = [](const std::string &list) {
-    dealii::ParameterHandler prm;
-    Spall::Stochastic::Parameters::declare_parameters(prm);
-    prm.enter_subsection("Stochastic");
-    prm.set("Parameters", list);
-    prm.set("Number of samples", "5");
-    prm.set("Sampling", "latin hypercube");
-    prm.leave_subsection();
-    Spall::Stochastic::Parameters p;
-    p.parse_parameters(prm);
-    return p;
+    return parse_stochastic({{"Parameters", list},
+                             {"Number of samples", "5"},
+                             {"Sampling", "latin hypercube"}});
   };
   const auto p = parse("Material / Viscous damage / Tensile strength: "
                        "lognormal(3.53e6, 0.18); Projectile/Striking "
@@ -455,16 +464,9 @@ TEST(RandomField, DependsOnSeedSampleAndFieldOnly)
 TEST(RandomField, EntriesParsedAndRefused)
 {
   const auto parse = [](const std::string &list) {
-    dealii::ParameterHandler prm;
-    Spall::Stochastic::Parameters::declare_parameters(prm);
-    prm.enter_subsection("Stochastic");
-    prm.set("Random fields", list);
-    prm.set("Correlation function", "gaussian");
-    prm.set("Field sample", "3");
-    prm.leave_subsection();
-    Spall::Stochastic::Parameters p;
-    p.parse_parameters(prm);
-    return p;
+    return parse_stochastic({{"Random fields", list},
+                             {"Correlation function", "gaussian"},
+                             {"Field sample", "3"}});
   };
   const auto p = parse("Material / Viscous damage / Tensile strength: "
                        "truncated(lognormal(3.53e6, 0.18), 2e6, 6e6), 0.02");

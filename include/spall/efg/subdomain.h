@@ -671,6 +671,16 @@ namespace Spall
                        const MLSShapeFunctions<dim>     &mls,
                        RowScratch                       &scratch);
 
+      /**
+       * rebuild_rows() without re-basing, on all threads: the nodes that
+       * @p visible hides left out or, where it is null, those of the pairs
+       * (*@p hidden)[i] of each row i.
+       */
+      void rebuild_rows_in_place(
+        const std::vector<unsigned int>               &particles,
+        const Visibility                              *visible,
+        const std::vector<std::vector<PointNodePair>> *hidden);
+
       /** Re-base the rows of @p particles (rebuild_rows() with re-basing). */
       void rebase_rows(const std::vector<unsigned int> &particles,
                        const Visibility                &visible);
