@@ -240,16 +240,59 @@ namespace Spall
 
 
     template <int dim>
-    Subdomain<dim>::Subdomain(const Parameters          &parameters,
-                              const Idealization         idealization,
-                              const Material::Interface &material,
-                              ParticleCloud<dim>       &&cloud_)
+    Subdomain<dim>::Subdomain(const Parameters        &parameters,
+                              const Idealization       idealization,
+                              const Material::Library &materials,
+                              ParticleCloud<dim>     &&cloud_)
       : parameters(parameters)
       , idealization(idealization)
-      , material(material)
+      , library(materials)
       , cloud(std::move(cloud_))
-      , n_state(material.n_state_variables())
+      , n_state(materials.n_state_variables())
     {}
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::set_zone(
+      std::function<bool(const dealii::Point<dim> &)> zone)
+    {
+      in_zone = std::move(zone);
+    }
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::assign_materials()
+    {
+      material_index.clear();
+      if (library.size() == 1)
+        return;
+      AssertThrow(!library.needs_zone() || in_zone,
+                  dealii::ExcMessage("EFG::Subdomain: the materials have "
+                                     "zone regions, and set_zone() was not "
+                                     "called"));
+      const unsigned int n = cloud.n_particles();
+      material_index.resize(n);
+      for (unsigned int i = 0; i < n; ++i)
+        material_index[i] =
+          library.index(cloud.material_id[i],
+                        library.needs_zone() && in_zone(cloud.position[i]));
+    }
+
+
+
+    template <int dim>
+    std::vector<unsigned int>
+    Subdomain<dim>::material_counts() const
+    {
+      std::vector<unsigned int> count(library.size(), 0);
+      for (unsigned int i = 0; i < n_particles(); ++i)
+        ++count[material_of(i)];
+      return count;
+    }
 
 
 
@@ -292,6 +335,7 @@ namespace Spall
                          "created (check the region's size against the "
                          "particle spacing)");
       input_index = sort_along_morton_curve(cloud);
+      assign_materials();
       set_support_radii();
       compute_shape_functions();
       compute_masses();
@@ -535,9 +579,9 @@ namespace Spall
       const unsigned int n = cloud.n_particles();
       particle_volume.resize(n);
       lumped_mass.resize(n);
-      const double rho = material.reference_density();
       for (unsigned int i = 0; i < n; ++i)
         {
+          const double rho   = library[material_of(i)].reference_density();
           particle_volume[i] = cloud.cell_measure[i];
           if (dim == 2 && idealization == Idealization::axisymmetric)
             {
@@ -568,11 +612,16 @@ namespace Spall
       stabilization_factor.assign(n, 0.0);
       if (parameters.stabilization == Stabilization::pair_penalty)
         {
-          const double rho     = material.reference_density();
-          const double c       = material.reference_wave_speed();
-          const double modulus = rho * c * c;
+          std::vector<double> modulus_of(library.size());
+          for (unsigned int k = 0; k < library.size(); ++k)
+            {
+              const double rho = library[k].reference_density();
+              const double c   = library[k].reference_wave_speed();
+              modulus_of[k]    = rho * c * c;
+            }
           for (unsigned int i = 0; i < n; ++i)
             {
+              const double       modulus = modulus_of[material_of(i)];
               const unsigned int n_pairs =
                 gradient.start[i + 1] - gradient.start[i] - 1;
               if (n_pairs > 0)
@@ -606,7 +655,8 @@ namespace Spall
         }
       state.assign(std::size_t(n) * n_state, 0.0);
       for (unsigned int i = 0; i < n; ++i)
-        material.initialize_state(state.data() + std::size_t(i) * n_state);
+        library.initialize_state(material_of(i),
+                                 state.data() + std::size_t(i) * n_state);
     }
 
 
@@ -725,6 +775,7 @@ namespace Spall
       double                 band[chunk];
       bool                   frozen[chunk] = {};
       std::vector<double>    scratch_state(probe ? chunk * n_state : 0);
+      std::vector<double>    packed_state;
       const bool             axisymmetric =
         (dim == 2 && idealization == Idealization::axisymmetric);
       const bool stabilized =
@@ -835,7 +886,11 @@ namespace Spall
             batch.state = state.data() + std::size_t(c0) * n_state;
           try
             {
-              material.update(batch);
+              library.update(batch,
+                             material_index.empty()
+                               ? nullptr
+                               : material_index.data() + c0,
+                             packed_state);
             }
           catch (const std::exception &e)
             {
@@ -1061,10 +1116,10 @@ namespace Spall
     {
       AssertThrow(weight.size() == n_particles(),
                   dealii::ExcDimensionMismatch(weight.size(), n_particles()));
-      const double rho = material.reference_density();
       weighted_volume.resize(n_particles());
       for (unsigned int i = 0; i < n_particles(); ++i)
         {
+          const double rho = library[material_of(i)].reference_density();
           if (!(weight[i] > 0 && weight[i] <= 1))
             throw InputError("Coupling/Overlap width",
                              "particle " + std::to_string(i) + " at " +
@@ -1086,6 +1141,7 @@ namespace Spall
     template <int dim>
     void
     Subdomain<dim>::set_state_variable(
+      const unsigned int                                       material,
       const unsigned int                                       component,
       const std::function<double(const dealii::Point<dim> &)> &value)
     {
@@ -1094,8 +1150,9 @@ namespace Spall
                         [&](const tbb::blocked_range<unsigned int> &range) {
                           for (unsigned int i = range.begin(); i < range.end();
                                ++i)
-                            state[std::size_t(i) * n_state + component] =
-                              value(cloud.position[i]);
+                            if (material_of(i) == material)
+                              state[std::size_t(i) * n_state + component] =
+                                value(cloud.position[i]);
                         });
     }
 
@@ -1110,9 +1167,8 @@ namespace Spall
       for (unsigned int i = 0; i < n_particles(); ++i)
         if (!is_released(i))
           {
-            const double c_i =
-              material.wave_speed(F[i],
-                                  state.data() + std::size_t(i) * n_state);
+            const double c_i = library[material_of(i)].wave_speed(
+              F[i], state.data() + std::size_t(i) * n_state);
             if (c_i > c)
               {
                 c       = c_i;
@@ -1230,14 +1286,18 @@ namespace Spall
 
     template <int dim>
     double
-    Subdomain<dim>::integrate_state(const unsigned int component) const
+    Subdomain<dim>::integrate_state(const std::vector<int> &slot) const
     {
-      Assert(component < n_state, dealii::ExcIndexRange(component, 0, n_state));
+      AssertDimension(slot.size(), library.size());
       const std::vector<double> &V =
         weighted_volume.empty() ? particle_volume : weighted_volume;
       double sum = 0;
       for (unsigned int i = 0; i < n_particles(); ++i)
-        sum += V[i] * state[std::size_t(i) * n_state + component];
+        {
+          const int component = slot[material_of(i)];
+          if (component >= 0)
+            sum += V[i] * state[std::size_t(i) * n_state + component];
+        }
       return sum;
     }
 

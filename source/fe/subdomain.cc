@@ -50,21 +50,39 @@ namespace Spall
       using VA         = VectorizedArray<double>;
       using DistVector = LinearAlgebra::distributed::Vector<double>;
 
-      Implementation(const Idealization         idealization,
-                     const Material::Interface &material,
-                     const MPI_Comm             communicator,
-                     const unsigned int         force_blocks,
-                     const Parameters          &parameters)
+      Implementation(const Idealization       idealization,
+                     const Material::Library &materials,
+                     const MPI_Comm           communicator,
+                     const unsigned int       force_blocks,
+                     const Parameters        &parameters)
         : parameters(parameters)
         , idealization(idealization)
-        , material(material)
+        , library(materials)
         , communicator(communicator)
         , force_blocks(std::max(1u, force_blocks))
         , triangulation(communicator)
         , fe(FE_Q<dim>(1), dim)
         , dof_handler(triangulation)
-        , n_state(material.n_state_variables())
+        , n_state(materials.n_state_variables())
       {}
+
+      /** The material of a cell (Material::Library::index()). */
+      template <class Cell>
+      unsigned int
+      material_of_cell(const Cell &cell) const
+      {
+        if (library.size() == 1)
+          return 0;
+        return library.index(cell->material_id(),
+                             library.needs_zone() && in_zone(cell->center()));
+      }
+
+      /** The material of point @p p. */
+      unsigned int
+      material_of(const std::size_t p) const
+      {
+        return point_material.empty() ? 0 : point_material[p];
+      }
 
       bool
       axisymmetric() const
@@ -132,9 +150,11 @@ namespace Spall
 
       const Parameters parameters;
 
-      const Idealization         idealization;
-      const Material::Interface &material;
-      const MPI_Comm             communicator;
+      const Idealization idealization;
+      Material::Library  library;
+      /** Whether a point is in the coupling zone (set_zone()), or empty. */
+      std::function<bool(const Point<dim> &)> in_zone;
+      const MPI_Comm                          communicator;
       /**
        * Blocks of the cell loop, each scattered into its own buffer and the
        * buffers added in a fixed order (EFG/Force blocks): threads share
@@ -161,7 +181,9 @@ namespace Spall
       /** Per quadrature point of each cell batch and lane, point-major. */
       std::vector<Material::Tensor2> F, P;
       std::vector<double>            state;
-      std::vector<double>            characteristic_length;
+      /** The material of each point; empty if there is one. */
+      std::vector<std::uint8_t> point_material;
+      std::vector<double>       characteristic_length;
       /** Energy weight times 2 pi r (empty if both are 1). */
       std::vector<double> point_weight;
       /** The energy weight alpha of a cell, at its centre (empty: 1). */
@@ -339,8 +361,11 @@ namespace Spall
       F.assign(n_points, unit_symmetric_tensor<3>());
       P.assign(n_points, Material::Tensor2());
       state.assign(n_points * n_state, 0.0);
-      for (std::size_t p = 0; p < n_points; ++p)
-        material.initialize_state(state.data() + p * n_state);
+      AssertThrow(!library.needs_zone() || in_zone,
+                  ExcMessage("FE::Subdomain: the materials have zone "
+                             "regions, and set_zone() was not called"));
+      if (library.size() > 1)
+        point_material.assign(n_points, 0);
       characteristic_length.assign(n_points, 1.0);
       cell_of_lane.assign(std::size_t(n_batches) * n_lanes, -1);
       lane_of_cell.assign(triangulation.n_active_cells(), -1);
@@ -352,6 +377,8 @@ namespace Spall
         point_weight.assign(n_points, 0.0);
 
       setup_points(weight);
+      for (std::size_t p = 0; p < n_points; ++p)
+        library.initialize_state(material_of(p), state.data() + p * n_state);
       if (reduced())
         setup_reduced();
 
@@ -365,7 +392,6 @@ namespace Spall
                               QGauss<dim>(2),
                               update_values | update_JxW_values |
                                 update_quadrature_points);
-      const double                         rho = material.reference_density();
       std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
       volume = 0;
       for (const auto &cell : dof_handler.active_cell_iterators())
@@ -374,6 +400,8 @@ namespace Spall
             fe_values.reinit(cell);
             cell->get_dof_indices(dofs);
             const double alpha = weight ? weight(cell->center()) : 1.0;
+            const double rho =
+              library[material_of_cell(cell)].reference_density();
             for (unsigned int q = 0; q < fe_values.n_quadrature_points; ++q)
               {
                 const Point<dim> &x  = fe_values.quadrature_point(q);
@@ -428,12 +456,15 @@ namespace Spall
               lane_of_cell[cell->active_cell_index()] = b * n_lanes + l;
               const double h =
                 std::pow(cell->measure(), 1.0 / dim); // reference size
-              const double alpha = weight ? weight(cell->center()) : 1.0;
+              const double       alpha = weight ? weight(cell->center()) : 1.0;
+              const unsigned int material = material_of_cell(cell);
               for (unsigned int q = 0; q < n_q; ++q)
                 {
                   const std::size_t p =
                     (std::size_t(b) * n_q + q) * n_lanes + l;
                   characteristic_length[p] = h;
+                  if (!point_material.empty())
+                    point_material[p] = material;
                   if (weighted && !phi)
                     point_weight[p] = alpha;
                   else if (weighted)
@@ -472,12 +503,13 @@ namespace Spall
         hourglass_q.assign(n_cells * n_modes * dim, 0.0);
       hourglass_stored = hourglass_dissipated = 0;
 
-      // The p-wave modulus and speed of the virgin material.
-      std::vector<double> virgin(std::max(1u, n_state));
-      material.initialize_state(virgin.data());
-      const double rho = material.reference_density();
-      const double c_p =
-        material.wave_speed(unit_symmetric_tensor<3>(), virgin.data());
+      // The density and p-wave speed of each virgin material.
+      std::vector<double> rho_of(library.size()), c_p_of(library.size());
+      for (unsigned int k = 0; k < library.size(); ++k)
+        {
+          rho_of[k] = library[k].reference_density();
+          c_p_of[k] = library[k].reference_wave_speed();
+        }
       const double kappa = parameters.hourglass_coefficient;
 
       constexpr auto h = hourglass_base();
@@ -585,6 +617,8 @@ namespace Spall
             // integrated stiffness in a mode (2/3 (lambda + 2 mu) a delta^2
             // for u_x = delta xi eta on a cube of side a, whose q is
             // 2^dim delta). Viscous: kappa rho c_p V / (4 h).
+            const double rho = rho_of[material_of(bl)];
+            const double c_p = c_p_of[material_of(bl)];
             hourglass_factor[bl] =
               parameters.hourglass == Parameters::Hourglass::stiffness
                 ? kappa * rho * c_p * c_p * V * B_norm / (3.0 * dim * nv)
@@ -625,7 +659,11 @@ namespace Spall
         batch.state = state.data() + p0 * n_state;
       try
         {
-          material.update(batch);
+          thread_local std::vector<double> packed;
+          library.update(batch,
+                         point_material.empty() ? nullptr
+                                                : point_material.data() + p0,
+                         packed);
           return true;
         }
       catch (const std::exception &e)
@@ -1029,13 +1067,13 @@ namespace Spall
 
 
     template <int dim>
-    Subdomain<dim>::Subdomain(const Idealization         idealization,
-                              const Material::Interface &material,
-                              const MPI_Comm             communicator,
-                              const unsigned int         force_blocks,
-                              const Parameters          &parameters)
+    Subdomain<dim>::Subdomain(const Idealization       idealization,
+                              const Material::Library &materials,
+                              const MPI_Comm           communicator,
+                              const unsigned int       force_blocks,
+                              const Parameters        &parameters)
       : impl(std::make_unique<Implementation>(idealization,
-                                              material,
+                                              materials,
                                               communicator,
                                               force_blocks,
                                               parameters))
@@ -1045,6 +1083,42 @@ namespace Spall
 
     template <int dim>
     Subdomain<dim>::~Subdomain() = default;
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::set_zone(std::function<bool(const Point<dim> &)> in_zone)
+    {
+      impl->in_zone = std::move(in_zone);
+    }
+
+
+
+    template <int dim>
+    const Material::Library &
+    Subdomain<dim>::materials() const
+    {
+      return impl->library;
+    }
+
+
+
+    template <int dim>
+    std::vector<unsigned int>
+    Subdomain<dim>::material_counts() const
+    {
+      const Implementation     &d = *impl;
+      std::vector<unsigned int> count(d.library.size(), 0);
+      // One point of each cell: its first.
+      const unsigned int L = d.n_lanes;
+      for (std::size_t bl = 0; bl < d.cell_of_lane.size(); ++bl)
+        if (d.cell_of_lane[bl] >= 0)
+          ++count[d.material_of((bl / L) * d.n_q * L + bl % L)];
+      for (unsigned int &c : count)
+        c = Utilities::MPI::sum(c, d.communicator);
+      return count;
+    }
 
 
 
@@ -1198,9 +1272,8 @@ namespace Spall
       for (std::size_t p = 0; p < impl->F.size(); ++p)
         if (impl->cell_of_lane[(p / (impl->n_q * L)) * L + p % L] >= 0)
           {
-            const double c_p =
-              impl->material.wave_speed(impl->F[p],
-                                        impl->state.data() + p * impl->n_state);
+            const double c_p = impl->library[impl->material_of(p)].wave_speed(
+              impl->F[p], impl->state.data() + p * impl->n_state);
             if (c_p > c)
               {
                 c       = c_p;
@@ -1227,10 +1300,15 @@ namespace Spall
 
     template <int dim>
     double
-    Subdomain<dim>::integrate_state(const unsigned int component) const
+    Subdomain<dim>::integrate_state(const std::vector<int> &slot) const
     {
       const Implementation &d = *impl;
-      AssertIndexRange(component, d.n_state);
+      AssertDimension(slot.size(), d.library.size());
+      // The state variable of point p, 0 where its material has none.
+      const auto value = [&](const std::size_t p) {
+        const int component = slot[d.material_of(p)];
+        return component >= 0 ? d.state[p * d.n_state + component] : 0.0;
+      };
       const bool         weighted = !d.point_weight.empty();
       const unsigned int L        = d.n_lanes;
       double             sum      = 0;
@@ -1240,7 +1318,7 @@ namespace Spall
           for (std::size_t bl = 0; bl < d.cell_volume.size(); ++bl)
             if (d.cell_of_lane[bl] >= 0)
               sum += d.cell_volume[bl] * (weighted ? d.point_weight[bl] : 1.0) *
-                     d.state[bl * d.n_state + component];
+                     value(bl);
           return Utilities::MPI::sum(sum, d.communicator);
         }
       FEEvaluation<dim, 1, 2, dim, double> phi(d.matrix_free);
@@ -1256,8 +1334,8 @@ namespace Spall
               for (unsigned int l = 0; l < n_filled; ++l)
                 {
                   const std::size_t p = p0 + q * L + l;
-                  sum += JxW[l] * (weighted ? d.point_weight[p] : 1.0) *
-                         d.state[p * d.n_state + component];
+                  sum +=
+                    JxW[l] * (weighted ? d.point_weight[p] : 1.0) * value(p);
                 }
             }
         }
@@ -1525,8 +1603,13 @@ namespace Spall
                                      "stress_xz"};
       const unsigned int ij[6][2] = {
         {0, 0}, {1, 1}, {2, 2}, {0, 1}, {1, 2}, {0, 2}};
-      const auto         state_names = impl->material.state_variable_names();
+      const auto         state_names = impl->library.state_variable_names();
       const unsigned int n_state     = state_names.size();
+      // Where each material keeps each of the names (-1: it has none, and
+      // the output shows 0).
+      std::vector<std::vector<int>> slot(n_state);
+      for (unsigned int s = 0; s < n_state; ++s)
+        slot[s] = impl->library.slots(state_names[s]);
       // Per active cell, then gathered for the owned ones in their order.
       std::vector<std::vector<double>> state_of_cell(
         n_state, std::vector<double>(stress.size()));
@@ -1541,9 +1624,12 @@ namespace Spall
               {
                 double mean = 0;
                 for (unsigned int q = 0; q < n_q; ++q)
-                  mean += impl->state[((std::size_t(b) * n_q + q) * L + l) *
-                                        impl->n_state +
-                                      s];
+                  {
+                    const std::size_t p = (std::size_t(b) * n_q + q) * L + l;
+                    const int         component = slot[s][impl->material_of(p)];
+                    if (component >= 0)
+                      mean += impl->state[p * impl->n_state + component];
+                  }
                 state_of_cell[s][cell] = mean / n_q;
               }
           }
@@ -1567,6 +1653,21 @@ namespace Spall
       cell_fields.push_back({"pressure", 1, cell_data[6].data()});
       for (unsigned int s = 0; s < n_state; ++s)
         cell_fields.push_back({state_names[s], 1, cell_data[7 + s].data()});
+      // The material of each cell (an index into the library), with
+      // several.
+      std::vector<double> material_of_cell;
+      if (impl->library.size() > 1)
+        {
+          std::vector<double> of_active(stress.size(), 0.0);
+          for (std::size_t bl = 0; bl < impl->cell_of_lane.size(); ++bl)
+            if (impl->cell_of_lane[bl] >= 0)
+              of_active[impl->cell_of_lane[bl]] =
+                impl->material_of((bl / L) * n_q * L + bl % L);
+          material_of_cell.resize(n_cells);
+          for (std::size_t c = 0; c < n_cells; ++c)
+            material_of_cell[c] = of_active[cell_index[c]];
+          cell_fields.push_back({"material", 1, material_of_cell.data()});
+        }
 
       const unsigned int rank =
         Utilities::MPI::this_mpi_process(impl->communicator);
@@ -1644,6 +1745,7 @@ namespace Spall
     template <int dim>
     void
     Subdomain<dim>::set_state_variable(
+      const unsigned int                               material,
       const unsigned int                               component,
       const std::function<double(const Point<dim> &)> &value)
     {
@@ -1654,7 +1756,7 @@ namespace Spall
         {
           // The one point of a cell is at its centre.
           for (std::size_t bl = 0; bl < d.cell_of_lane.size(); ++bl)
-            if (d.cell_of_lane[bl] >= 0)
+            if (d.cell_of_lane[bl] >= 0 && d.material_of(bl) == material)
               d.state[bl * d.n_state + component] = value(
                 d.matrix_free.get_cell_iterator(bl / L, bl % L)->center());
           return;
@@ -1668,10 +1770,12 @@ namespace Spall
           for (unsigned int q = 0; q < d.n_q; ++q)
             for (unsigned int l = 0; l < n_filled; ++l)
               {
+                const std::size_t p = (std::size_t(b) * d.n_q + q) * L + l;
+                if (d.material_of(p) != material)
+                  continue;
                 Point<dim> x;
                 for (unsigned int c = 0; c < dim; ++c)
                   x[c] = phi.quadrature_point(q)[c][l];
-                const std::size_t p = (std::size_t(b) * d.n_q + q) * L + l;
                 d.state[p * d.n_state + component] = value(x);
               }
         }

@@ -87,12 +87,13 @@ namespace Spall
 
 
     template <int dim>
-    CrackingParticles<dim>::CrackingParticles(const Parameters    &parameters,
-                                              EFG::Subdomain<dim> &particles,
-                                              const unsigned int   damage_index)
+    CrackingParticles<dim>::CrackingParticles(
+      const Parameters       &parameters,
+      EFG::Subdomain<dim>    &particles,
+      const std::vector<int> &damage_slot)
       : parameters(parameters)
       , particles(particles)
-      , damage_index(damage_index)
+      , damage_slot(damage_slot)
       , cracked(particles.n_particles(), 0)
       , hidden(particles.rebasing() ? 0 : particles.n_particles())
     {
@@ -318,12 +319,15 @@ namespace Spall
       const unsigned int n_state = particles.material_state().size() /
                                    std::max(1u, particles.n_particles());
       const auto &state = particles.material_state();
-      if (damage_index < n_state)
-        for (unsigned int i = 0; i < particles.n_particles(); ++i)
-          if (!cracked[i] && !particles.is_released(i) &&
-              state[std::size_t(i) * n_state + damage_index] >=
+      for (unsigned int i = 0; i < particles.n_particles(); ++i)
+        {
+          const int damage = damage_slot[particles.material_of(i)];
+          if (damage >= 0 && unsigned(damage) < n_state && !cracked[i] &&
+              !particles.is_released(i) &&
+              state[std::size_t(i) * n_state + damage] >=
                 parameters.critical_damage)
             add_crack(i, largest_stretch_direction(i), t);
+        }
       // The rows a new crack can change: those of the particles whose cell
       // points lie within a support radius of it.
       const double reach =

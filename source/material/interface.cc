@@ -119,7 +119,7 @@ namespace Spall
 
 
     void
-    declare_parameters(dealii::ParameterHandler &prm)
+    declare_model_choice(dealii::ParameterHandler &prm)
     {
       const std::vector<std::string> names = registered_model_names();
       if (names.empty())
@@ -140,7 +140,6 @@ namespace Spall
       const std::string default_name =
         registry().count(default_model_name) ? default_model_name : names[0];
 
-      SubsectionScope material(prm, "Material");
       prm.declare_entry("Model name",
                         default_name,
                         dealii::Patterns::Selection(selection),
@@ -154,68 +153,134 @@ namespace Spall
 
 
 
-    std::unique_ptr<Interface>
-    create_material_model(dealii::ParameterHandler &prm, const Effects &effects)
+    void
+    declare_parameters(dealii::ParameterHandler &prm)
     {
-      std::string name;
-      {
-        SubsectionScope material(prm, "Material");
-        name = prm.get("Model name");
-      }
+      SubsectionScope material(prm, "Material");
+      declare_model_choice(prm);
+      prm.declare_entry(
+        "Regions",
+        "",
+        dealii::Patterns::Anything(),
+        "Parts of the body with a material of their own, a comma-separated "
+        "list of: 'zone' (the points inside the coupling zone of subsection "
+        "Coupling, in every Discretization: a particle's position or a "
+        "cell's centre), 'far field' (the points outside it), and mesh "
+        "material ids (non-negative integers: the gmsh physical volume "
+        "tags, physical surfaces in 2D). Each region named here gets a "
+        "subsection 'Region <name>' of Material (e.g. 'Material/Region far "
+        "field', 'Material/Region 2') with the entries of Material itself: "
+        "its 'Model name' and the models' subsections. A material id "
+        "region takes precedence over zone and far field; the points of no "
+        "region have the material of 'Model name' above. Empty (the "
+        "default): one material everywhere.");
+    }
 
-      const auto entry = registry().find(name);
+
+
+    std::unique_ptr<Interface>
+    create_model_in(dealii::ParameterHandler &prm,
+                    const std::string        &path,
+                    const Effects            &effects,
+                    const bool                require_effects)
+    {
+      std::vector<std::string> levels;
+      for (std::size_t start = 0;;)
+        {
+          const std::size_t slash = path.find('/', start);
+          levels.push_back(path.substr(start, slash - start));
+          if (slash == std::string::npos)
+            break;
+          start = slash + 1;
+        }
+      for (const std::string &level : levels)
+        prm.enter_subsection(level);
+      struct Leave
+      {
+        dealii::ParameterHandler &prm;
+        std::size_t               n;
+        ~Leave()
+        {
+          for (std::size_t i = 0; i < n; ++i)
+            prm.leave_subsection();
+        }
+      } leave{prm, levels.size()};
+
+      const std::string name  = prm.get("Model name");
+      const auto        entry = registry().find(name);
       if (entry == registry().end())
         throw InputError(
-          "Material/Model name",
-          "Material/Model name = '" + name +
+          path + "/Model name",
+          path + "/Model name = '" + name +
             "' is not a registered material model. Registered models: " +
             quoted_list(registered_model_names(), "none") + ".");
 
       std::unique_ptr<Interface> model = entry->second.create();
 
-      const auto supports = [](const Interface &m, const std::string &effect) {
-        const std::vector<std::string> supported = m.supported_effects();
-        return std::find(supported.begin(), supported.end(), effect) !=
-               supported.end();
-      };
-      for (const std::string &effect : Effects::material_effect_names())
-        if (effects.is_on(effect) && !supports(*model, effect))
-          {
-            std::vector<std::string> capable;
-            for (const auto &other : registry())
-              if (supports(*other.second.create(), effect))
-                capable.push_back(other.first);
-            throw InputError("Effects/" + Effects::entry_name(effect),
-                             "Effects/" + Effects::entry_name(effect) +
-                               " = true, but material model '" + name +
-                               "' cannot simulate " + effect +
-                               "; models that can: " +
-                               quoted_list(capable, "none yet") + ".");
-          }
+      if (require_effects)
+        for (const std::string &effect : Effects::material_effect_names())
+          if (effects.is_on(effect) && !supports_effect(*model, effect))
+            throw InputError(
+              "Effects/" + Effects::entry_name(effect),
+              "Effects/" + Effects::entry_name(effect) +
+                " = true, but material model '" + name + "' cannot simulate " +
+                effect + "; models that can: " +
+                quoted_list(models_simulating(effect), "none yet") + ".");
 
       model->set_effects(effects);
 
       const std::string subsection = model_subsection(name);
-      SubsectionScope   material(prm, "Material");
       SubsectionScope   model_scope(prm, subsection);
       // A model names the entry it refuses relative to its subsection, and
       // starts its message with that name; prefix both with the path.
-      const std::string path = "Material/" + subsection;
+      const std::string model_path = path + "/" + subsection;
       try
         {
           model->parse_parameters(prm);
         }
       catch (const InputError &error)
         {
-          throw InputError(error.entry().empty() ? path
-                                                 : path + "/" + error.entry(),
-                           path + "/" + error.what());
+          throw InputError(error.entry().empty()
+                             ? model_path
+                             : model_path + "/" + error.entry(),
+                           model_path + "/" + error.what());
         }
       catch (const std::runtime_error &error)
         {
-          throw InputError(path, "In subsection " + path + ": " + error.what());
+          throw InputError(model_path,
+                           "In subsection " + model_path + ": " + error.what());
         }
       return model;
+    }
+
+
+
+    bool
+    supports_effect(const Interface &model, const std::string &effect)
+    {
+      const std::vector<std::string> supported = model.supported_effects();
+      return std::find(supported.begin(), supported.end(), effect) !=
+             supported.end();
+    }
+
+
+
+    std::vector<std::string>
+    models_simulating(const std::string &effect)
+    {
+      std::vector<std::string> capable;
+      for (const auto &other : registry())
+        if (supports_effect(*other.second.create(), effect))
+          capable.push_back(other.first);
+      return capable;
+    }
+
+
+
+    std::unique_ptr<Interface>
+    create_material_model(dealii::ParameterHandler &prm, const Effects &effects)
+    {
+      return create_model_in(prm, "Material", effects, true);
     }
 
 

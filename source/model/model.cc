@@ -134,7 +134,9 @@ namespace Spall
     discretization = parse_discretization(discretization_name);
     if (discretization != Discretization::efg)
       fe.parse_parameters(prm);
-    if (discretization == Discretization::coupled)
+    // Zone and far-field materials need the zone in every discretisation.
+    if (discretization == Discretization::coupled ||
+        Material::regions_need_zone(prm))
       coupling.parse_parameters(prm, dim);
     boundary_conditions.parse_parameters(prm, dim);
     cracking = effects.cracking;
@@ -159,11 +161,11 @@ namespace Spall
 
 
   template <int dim>
-  Model<dim>::Model(const ModelParameters     &parameters,
-                    const Material::Interface &material,
-                    const MPI_Comm             communicator)
+  Model<dim>::Model(const ModelParameters   &parameters,
+                    const Material::Library &materials,
+                    const MPI_Comm           communicator)
     : parameters(parameters)
-    , material(material)
+    , material(materials)
     , communicator(communicator)
   {}
 
@@ -357,6 +359,17 @@ namespace Spall
   {
     const auto &efg  = parameters.efg;
     const auto  mode = parameters.discretization;
+    // Zone and far-field materials: a point is in the zone if its reference
+    // position (a cell's centre) is; the particles of a coupled model are
+    // the zone's cells.
+    std::function<bool(const dealii::Point<dim> &)> in_zone;
+    if (material.needs_zone())
+      {
+        const Coupling::Zone<dim> zone(parameters.coupling);
+        in_zone = [zone](const dealii::Point<dim> &x) {
+          return zone.contains(x);
+        };
+      }
     if (mode == Discretization::efg)
       {
         EFG::ParticleCloud<dim> cloud =
@@ -393,6 +406,11 @@ namespace Spall
                                                 std::move(
                                                   conversion->particles));
       }
+    if (particle_domain && in_zone)
+      particle_domain->set_zone(
+        mode == Discretization::coupled
+          ? [](const dealii::Point<dim> &) { return true; }
+          : in_zone);
     if (particle_domain)
       {
         // Re-basing rebuilds rows during the run as fracture does.
@@ -402,17 +420,25 @@ namespace Spall
       }
     if (parameters.cracking)
       {
-        const auto names = material.state_variable_names();
-        const auto damage =
-          std::find(names.begin(), names.end(), std::string("damage"));
-        if (damage == names.end())
+        // The particles' materials with a damage variable can crack.
+        const std::vector<int>          damage = material.slots("damage");
+        const std::vector<unsigned int> count =
+          particle_domain->material_counts();
+        bool can_crack = false;
+        for (unsigned int k = 0; k < damage.size(); ++k)
+          can_crack = can_crack || (damage[k] >= 0 && count[k] > 0);
+        if (!can_crack)
           throw InputError("Effects/Cracking",
                            "a particle cracks when its damage reaches "
-                           "Fracture/Critical damage, and this material "
-                           "has no damage variable: use a model with damage "
-                           "(viscous damage, HJC) and Effects/Damage = true");
+                           "Fracture/Critical damage, and " +
+                             std::string(material.size() > 1
+                                           ? "no material of the particles"
+                                           : "this material") +
+                             " has a damage variable: use a model with "
+                             "damage (viscous damage, HJC) and "
+                             "Effects/Damage = true");
         fracture = std::make_unique<Fracture::CrackingParticles<dim>>(
-          parameters.fracture, *particle_domain, damage - names.begin());
+          parameters.fracture, *particle_domain, damage);
       }
     if (mode == Discretization::efg)
       return;
@@ -423,6 +449,8 @@ namespace Spall
                                            communicator,
                                            parameters.efg.force_blocks,
                                            parameters.fe);
+    if (in_zone)
+      fe_domain->set_zone(in_zone);
     if (conversion)
       {
         const Coupling::Conversion<dim> *c = conversion.get();
@@ -1092,10 +1120,11 @@ namespace Spall
     Material::Tensor2 identity;
     for (unsigned int d = 0; d < 3; ++d)
       identity[d][d] = 1;
+    const Material::Interface &zone = material[material.zone_material()];
     if (!fe_domain || !particle_domain ||
-        std::isnan(material.strength_ratio(identity)))
+        std::isnan(zone.strength_ratio(identity)))
       return std::numeric_limits<double>::quiet_NaN();
-    return fe_domain->max_strength_ratio(material, where);
+    return fe_domain->max_strength_ratio(zone, where);
   }
 
 
@@ -1137,13 +1166,26 @@ namespace Spall
   double
   Model<dim>::dissipated_energy() const
   {
-    const int index = material.dissipated_energy_index();
-    if (index < 0)
+    if (!material.tracks_dissipation())
       return 0.0;
-    double energy = fe_domain ? fe_domain->integrate_state(index) : 0.0;
+    const std::vector<int> slot = material.dissipated_energy_slots();
+    double energy = fe_domain ? fe_domain->integrate_state(slot) : 0.0;
     if (particle_domain)
-      energy += particle_domain->integrate_state(index);
+      energy += particle_domain->integrate_state(slot);
     return energy;
+  }
+
+
+
+  template <int dim>
+  double
+  Model<dim>::integrate_state(const std::string &name) const
+  {
+    const std::vector<int> slot = material.slots(name);
+    double sum = fe_domain ? fe_domain->integrate_state(slot) : 0.0;
+    if (particle_domain)
+      sum += particle_domain->integrate_state(slot);
+    return sum;
   }
 
 
@@ -1179,13 +1221,14 @@ namespace Spall
   template <int dim>
   void
   Model<dim>::set_state_variable(
+    const unsigned int                                       k,
     const unsigned int                                       component,
     const std::function<double(const dealii::Point<dim> &)> &value)
   {
     if (fe_domain)
-      fe_domain->set_state_variable(component, value);
+      fe_domain->set_state_variable(k, component, value);
     if (particle_domain)
-      particle_domain->set_state_variable(component, value);
+      particle_domain->set_state_variable(k, component, value);
   }
 
 

@@ -95,21 +95,37 @@ namespace Spall
             stress[9 * i + 3 * a + b] = s[a][b];
         pressure[i] = -dealii::trace(s) / 3;
       }
-    std::vector<Output::PointField>  fields = {{"displacement", 3, disp.data()},
-                                               {"velocity", 3, vel.data()},
-                                               {"stress", 9, stress.data()},
-                                               {"pressure", 1, pressure.data()},
-                                               {"volume",
-                                                1,
-                                                sub.volume().data()}};
+    std::vector<Output::PointField> fields = {{"displacement", 3, disp.data()},
+                                              {"velocity", 3, vel.data()},
+                                              {"stress", 9, stress.data()},
+                                              {"pressure", 1, pressure.data()},
+                                              {"volume",
+                                               1,
+                                               sub.volume().data()}};
+    // Each name once; 0 where a particle's material has no such variable.
     const auto                       names  = material.state_variable_names();
-    const unsigned int               n_state = names.size();
-    std::vector<std::vector<double>> state(n_state, std::vector<double>(n));
-    for (unsigned int s = 0; s < n_state; ++s)
+    const unsigned int               stride = material.n_state_variables();
+    std::vector<std::vector<double>> state(names.size(),
+                                           std::vector<double>(n));
+    for (unsigned int s = 0; s < names.size(); ++s)
       {
+        const std::vector<int> slot = material.slots(names[s]);
         for (unsigned int i = 0; i < n; ++i)
-          state[s][i] = sub.material_state()[i * n_state + s];
+          {
+            const int component = slot[sub.material_of(i)];
+            state[s][i]         = component >= 0
+                                    ? sub.material_state()[i * stride + component]
+                                    : 0.0;
+          }
         fields.push_back({names[s], 1, state[s].data()});
+      }
+    std::vector<double> material_index;
+    if (material.size() > 1)
+      {
+        material_index.resize(n);
+        for (unsigned int i = 0; i < n; ++i)
+          material_index[i] = sub.material_of(i);
+        fields.push_back({"material", 1, material_index.data()});
       }
     std::vector<double> cracked, released;
     if (fracture)

@@ -62,7 +62,7 @@ namespace Spall
       columns.push_back({"hourglass_energy", "J", false});
     // Only for a model that tracks its dissipation: a column of zeros for
     // the others would claim that they dissipate nothing.
-    if (material->dissipated_energy_index() >= 0)
+    if (materials.library->tracks_dissipation())
       columns.push_back({"dissipated_energy", "J", false});
     if (model->cracking())
       columns.insert(columns.end(),
@@ -242,7 +242,7 @@ namespace Spall
         n, [&](const unsigned int i) { return m[i] * v[i][d]; }, communicator));
     if (model->reduced_integration())
       row.push_back(e.hourglass);
-    if (material->dissipated_energy_index() >= 0)
+    if (materials.library->tracks_dissipation())
       row.push_back(model->dissipated_energy());
     if (const auto *fracture = model->cracking())
       row.insert(row.end(),
@@ -315,6 +315,29 @@ namespace Spall
                   to_string(model_parameters.idealization));
     summary.set("discretization", scene.discretization());
     summary.set("material_model", material_name);
+    if (materials.library->size() > 1)
+      {
+        // Each material's model and its number of particles and FE cells.
+        const Material::Library  &library = *materials.library;
+        std::vector<unsigned int> count(library.size(), 0);
+        if (model->efg())
+          count = model->efg()->material_counts();
+        if (model->fe())
+          {
+            const auto cells = model->fe()->material_counts();
+            for (unsigned int k = 0; k < library.size(); ++k)
+              count[k] += cells[k];
+          }
+        Output::JsonObject record;
+        for (unsigned int k = 0; k < library.size(); ++k)
+          {
+            Output::JsonObject one;
+            one.set("model", library.model_name(k));
+            one.set("n_points", count[k]);
+            record.set(library.label(k), one);
+          }
+        summary.set("materials", record);
+      }
     summary.set("active_effects", effects.active());
     summary.set("n_particles", model->n_particles());
     summary.set("n_fe_cells",
@@ -379,20 +402,15 @@ namespace Spall
       summary.set("hourglass_energy", e.hourglass);
     summary.set("external_work", e.external_work);
     summary.set("damping_work", e.damping_work);
-    if (material->dissipated_energy_index() >= 0)
+    if (materials.library->tracks_dissipation())
       summary.set("dissipated_energy", model->dissipated_energy());
     {
       // The volume of fully damaged material the damage amounts to.
-      const auto names  = material->state_variable_names();
-      const auto damage = std::find(names.begin(), names.end(), "damage");
-      if (damage != names.end())
-        {
-          const unsigned int index = damage - names.begin();
-          double volume = model->fe() ? model->fe()->integrate_state(index) : 0;
-          if (model->efg())
-            volume += model->efg()->integrate_state(index);
-          summary.set("damaged_volume", volume);
-        }
+      const auto slot = materials.library->slots("damage");
+      if (std::any_of(slot.begin(), slot.end(), [](const int k) {
+            return k >= 0;
+          }))
+        summary.set("damaged_volume", model->integrate_state("damage"));
     }
     if (const auto *fracture = model->cracking())
       {

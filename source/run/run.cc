@@ -63,7 +63,7 @@ namespace Spall
     prm.leave_subsection();
     try
       {
-        material = Material::create_material_model(prm, effects);
+        materials = Material::create_materials(prm, effects);
       }
     catch (const InputError &)
       {
@@ -81,24 +81,32 @@ namespace Spall
     // any state is allocated); create_model() fills them.
     stochastic.parse_parameters(prm);
     field_state.clear();
+    field_material.clear();
+    const Material::Library &library = *materials.library;
     if (stochastic.field_sample >= 0)
       for (std::size_t j = 0; j < stochastic.fields.size(); ++j)
         {
           const std::string &entry = stochastic.fields[j].entry;
-          const std::string  prefix =
-            "Material/" + Material::model_subsection(material_name) + "/";
-          const std::string which =
+          const std::string  which =
             "field " + std::to_string(j + 1) + " '" + entry + "': ";
-          if (entry.rfind(prefix, 0) != 0)
-            throw InputError("Stochastic/Random fields",
-                             which +
-                               "not an entry of the material model in "
-                               "use (" +
-                               prefix + "...)");
+          unsigned int k = 0;
+          std::string  relative;
+          if (!library.find_entry(entry, k, relative))
+            {
+              std::string in_use;
+              for (unsigned int m = 0; m < library.size(); ++m)
+                in_use += (m == 0 ? "" : ", ") + library.model_path(m) + "/...";
+              throw InputError("Stochastic/Random fields",
+                               which +
+                                 "not an entry of a material model in "
+                                 "use (" +
+                                 in_use + ")");
+            }
           try
             {
               field_state.push_back(
-                material->vary_per_point(entry.substr(prefix.size())));
+                materials.models[k]->vary_per_point(relative));
+              field_material.push_back(k);
             }
           catch (const InputError &e)
             {
@@ -115,8 +123,9 @@ namespace Spall
   {
     {
       dealii::TimerOutput::Scope scope(timer, "discretization");
-      model =
-        std::make_unique<Model<dim>>(model_parameters, *material, communicator);
+      model = std::make_unique<Model<dim>>(model_parameters,
+                                           *materials.library,
+                                           communicator);
       model->setup();
     }
     std::vector<dealii::Point<dim>> points;
@@ -137,7 +146,8 @@ namespace Spall
                                                  stochastic.seed,
                                                  stochastic.field_sample,
                                                  j);
-        model->set_state_variable(field_state[j],
+        model->set_state_variable(field_material[j],
+                                  field_state[j],
                                   [&](const dealii::Point<dim> &x) {
                                     return field.value(x);
                                   });
@@ -196,7 +206,7 @@ namespace Spall
     // nothing: a unit slip or a load far shorter than the step.
     constexpr unsigned int minimum_steps = 10;
     const double           dt            = integrator->clock().dt;
-    const double           wave_speed    = material->reference_wave_speed();
+    const double wave_speed = materials.library->reference_wave_speed();
     out << "  P-wave speed " << wave_speed << " m/s; time step " << dt
         << " s (stable " << integrator->stable_time_step << " s), "
         << time_parameters.n_steps(dt) << " steps to "
@@ -294,10 +304,10 @@ namespace Spall
         << "  model: " << dim << "D"
         << (dim == 2 ? " " + to_string(idealization) : std::string())
         << ", discretization " << scene.discretization() << ", material "
-        << material_name << "\n"
+        << materials.library->description() << "\n"
         << "  " << effects.banner() << "\n";
     // Before the model is built: a strict run stops at once.
-    warn(Material::plausibility_warnings(*material, material_name));
+    warn(materials.library->plausibility_warnings());
     create_model();
 
     integrator = std::make_unique<Time::CentralDifference<dim>>(

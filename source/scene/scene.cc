@@ -10,6 +10,7 @@
 #include <spall/fe/parameters.h>
 #include <spall/fracture/cracking_particles.h>
 #include <spall/material/interface.h>
+#include <spall/material/library.h>
 #include <spall/output/output_parameters.h>
 #include <spall/scene/scene.h>
 #include <spall/scene/study_parameters.h>
@@ -344,6 +345,12 @@ namespace Spall
                 const std::string l = trim(line.substr(0, line.find('#')));
                 name = trim(l.substr(std::min<std::size_t>(l.size(), 11)));
               }
+          if (stack == std::vector<std::string>{"Material"} &&
+              name.rfind("Region ", 0) == 0)
+            return where + ": Material/" + name +
+                   ": a region's subsection exists only for a region that "
+                   "Material/Regions names; add '" +
+                   name.substr(7) + "' to Material/Regions";
           return where + ": " +
                  unknown_name_message(kind,
                                       join_path(stack),
@@ -486,7 +493,8 @@ namespace Spall
   {
     static const ParameterFileKind kind{&Scene::declare_parameters,
                                         "scene file",
-                                        "spall --print-parameters"};
+                                        "spall --print-parameters",
+                                        &Material::declare_region_subsections};
     return kind;
   }
 
@@ -579,6 +587,31 @@ namespace Spall
     , set_overrides(overrides)
   {
     kind.declare_parameters(prm);
+    if (kind.declare_dependent)
+      {
+        // A lenient first pass for the values the dependent entries follow
+        // (its errors are those of the strict pass below, which reports
+        // them with the file's line).
+        try
+          {
+            std::istringstream in(input_text);
+            prm.parse_input(in, filename, "", true);
+            apply_overrides(kind, overrides, true);
+          }
+        catch (const dealii::ExceptionBase &)
+          {}
+        catch (const InputError &)
+          {}
+        try
+          {
+            kind.declare_dependent(prm);
+          }
+        catch (const InputError &e)
+          {
+            throw InputError("",
+                             describe(e).substr(std::string("error: ").size()));
+          }
+      }
     try
       {
         std::istringstream in(input_text);
@@ -590,6 +623,32 @@ namespace Spall
                          parse_error_message(kind, e, filename, input_text));
       }
 
+    apply_overrides(kind, overrides, false);
+  }
+
+
+
+  bool
+  ParameterFile::region_is_named(const std::string &name) const
+  {
+    try
+      {
+        for (const Material::RegionKey &key : Material::parse_region_keys(prm))
+          if (key.text() == name)
+            return true;
+      }
+    catch (const InputError &)
+      {}
+    return false;
+  }
+
+
+
+  void
+  ParameterFile::apply_overrides(const ParameterFileKind        &kind,
+                                 const std::vector<std::string> &overrides,
+                                 const bool                      lenient)
+  {
     for (const std::string &o : overrides)
       {
         const auto eq = o.find('=');
@@ -610,6 +669,27 @@ namespace Spall
           {
             for (; depth > 0; --depth)
               prm.leave_subsection();
+            if (lenient)
+              continue;
+            if (path.size() > 2 && path[0] == "Material" &&
+                path[1].rfind("Region ", 0) == 0 &&
+                dynamic_cast<
+                  const dealii::ParameterHandler::ExcEntryUndeclared *>(&e) !=
+                  nullptr &&
+                !region_is_named(path[1].substr(7)))
+              {
+                std::string regions;
+                prm.enter_subsection("Material");
+                regions = prm.get("Regions");
+                prm.leave_subsection();
+                throw InputError("",
+                                 "--set '" + o + "': Material/" + path[1] +
+                                   ": a region's subsection exists only for "
+                                   "a region that Material/Regions names "
+                                   "(now '" +
+                                   regions + "'); add '" + path[1].substr(7) +
+                                   "' to it");
+              }
             throw InputError("",
                              "--set '" + o + "': " + join_path(path) + ": " +
                                override_error_message(kind, e, path));

@@ -182,7 +182,8 @@ namespace Spall
       static const ParameterFileKind kind{
         &declare_point_test_parameters,
         "material-point file",
-        "spall material-point --print-parameters"};
+        "spall material-point --print-parameters",
+        {}};
       return kind;
     }
 
@@ -228,6 +229,15 @@ namespace Spall
                              " = true has no meaning for a single material "
                              "point; only the material effects (" +
                              listed(material_effects) + ") are used");
+      {
+        file.prm.enter_subsection("Material");
+        const std::string regions = file.prm.get("Regions");
+        file.prm.leave_subsection();
+        if (regions.find_first_not_of(" \t") != std::string::npos)
+          throw InputError("Material/Regions",
+                           "a material point has one material, the one of "
+                           "Material/Model name; leave Regions empty");
+      }
       const std::unique_ptr<Interface> model =
         create_material_model(file.prm, effects);
       PointPathParameters path;

@@ -68,7 +68,7 @@ namespace
       fracture =
         std::make_unique<Fracture::CrackingParticles<2>>(Fracture::Parameters(),
                                                          *particles,
-                                                         0);
+                                                         std::vector<int>{0});
     }
 
     const dealii::Point<2> &
@@ -278,7 +278,7 @@ namespace
     EFG::Subdomain<dim> &particles = *lattice;
     Fracture::CrackingParticles<dim>       fracture(Fracture::Parameters(),
                                               particles,
-                                              0);
+                                              std::vector<int>{0});
     std::mt19937                           random(11);
     std::uniform_real_distribution<double> unit(-1, 1);
     const unsigned int                     N = particles.n_particles();
@@ -354,7 +354,7 @@ namespace
       {
         p[k] = cracking_lattice<dim>(*material, n);
         f[k] = std::make_unique<Fracture::CrackingParticles<dim>>(
-          Fracture::Parameters(), *p[k], 0);
+          Fracture::Parameters(), *p[k], std::vector<int>{0});
       }
     const unsigned int        N = p[0]->n_particles();
     std::vector<unsigned int> all(N);

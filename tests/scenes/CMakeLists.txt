@@ -32,6 +32,24 @@ function(spall_bad_scene name line entry allowed)
     -- ${BIN} ${ARGN} ${name}.prm)
 endfunction()
 
+# Materials per region (Material/Regions): the example scene names its two
+# materials at start-up and in summary.json; a region's entry without the
+# region is refused, saying what to add.
+spall_cli_test(materials_per_region
+  --copy ${CMAKE_SOURCE_DIR}/parameter_files/two-material-bar.prm
+  --stdout [=[, material linear elastic. zone: linear elastic$]=]
+  --file-matches two-material-bar/summary.json [=["materials": \{$]=]
+  --file-matches two-material-bar/summary.json [=[^    "zone": \{$]=]
+  --file-matches two-material-bar/summary.json [=["status": "completed"]=]
+  -- ${BIN} --set "Time/End time=2e-5" two-material-bar.prm)
+spall_cli_test(region_entry_without_region
+  --copy ${CMAKE_SOURCE_DIR}/parameter_files/two-material-bar.prm
+  --exit 1
+  --stderr [=[Material/Region far field: a region's subsection exists only for a region that Material/Regions names \(now 'zone'\). add 'far field' to it]=]
+  --no-output two-material-bar
+  -- ${BIN} --set "Material/Region far field/Model name=linear elastic"
+     two-material-bar.prm)
+
 # Positive tests.
 spall_cli_test(help
   --stdout [=[--validate]=] --stdout [=[--set "Sub/Entry=value"]=]

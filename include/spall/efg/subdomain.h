@@ -9,7 +9,7 @@
 #include <spall/base/idealization.h>
 #include <spall/efg/kernel.h>
 #include <spall/efg/particle_cloud.h>
-#include <spall/material/interface.h>
+#include <spall/material/library.h>
 
 #include <array>
 #include <cstdint>
@@ -121,10 +121,15 @@ namespace Spall
        */
       static constexpr double crack_band_width = 2.0;
 
-      Subdomain(const Parameters          &parameters,
-                const Idealization         idealization,
-                const Material::Interface &material,
-                ParticleCloud<dim>       &&cloud);
+      /**
+       * The particles of @p cloud, of the materials of @p materials (one
+       * model converts to a library of one; which particle has which is
+       * decided in setup(), from its material id and set_zone()).
+       */
+      Subdomain(const Parameters        &parameters,
+                const Idealization       idealization,
+                const Material::Library &materials,
+                ParticleCloud<dim>     &&cloud);
 
       ~Subdomain();
 
@@ -145,6 +150,30 @@ namespace Spall
        * material sees it. Without it, none of this costs anything.
        */
       void enable_fracture();
+
+      /**
+       * Call before setup() when the materials have zone or far-field
+       * regions: @p in_zone says whether a reference position lies in the
+       * coupling zone.
+       */
+      void set_zone(std::function<bool(const dealii::Point<dim> &)> in_zone);
+
+      /** The materials of the particles. */
+      const Material::Library &
+      materials() const
+      {
+        return library;
+      }
+
+      /** The material of particle @p i (an index into materials()). */
+      unsigned int
+      material_of(const unsigned int i) const
+      {
+        return material_index.empty() ? 0 : material_index[i];
+      }
+
+      /** The number of particles of each material. */
+      std::vector<unsigned int> material_counts() const;
 
       /**
        * The deformation a particle may reach before it is flagged
@@ -454,7 +483,10 @@ namespace Spall
       {
         return P;
       }
-      /** Material state, n_state_variables() per particle. */
+      /**
+       * Material state, materials().n_state_variables() per particle (the
+       * particle's model uses the first of them).
+       */
       const std::vector<double> &
       material_state() const
       {
@@ -468,19 +500,23 @@ namespace Spall
       double total_volume() const;
 
       /**
-       * Sum over the particles of state variable @p component times the
-       * particle's integration volume (weighted by the energy weight, as in
-       * the internal force): the integral of a density such as the
-       * dissipated energy. Units: those of the variable times m^3.
+       * Sum over the particles of state variable @p slot[k] of their
+       * material k (none where it is -1) times the particle's integration
+       * volume (weighted by the energy weight, as in the internal force):
+       * the integral of a density such as the dissipated energy
+       * (Material::Library::slots()). Units: those of the variable times
+       * m^3.
        */
-      double integrate_state(const unsigned int component) const;
+      double integrate_state(const std::vector<int> &slot) const;
 
       /**
-       * Set state variable @p component of every particle to @p value at its
-       * reference position (a random field of a material parameter,
-       * Material::Interface::vary_per_point()). After setup().
+       * Set state variable @p component of every particle of material
+       * @p material to @p value at its reference position (a random field
+       * of a material parameter, Material::Interface::vary_per_point()).
+       * After setup().
        */
       void set_state_variable(
+        const unsigned int                                       material,
         const unsigned int                                       component,
         const std::function<double(const dealii::Point<dim> &)> &value);
 
@@ -705,10 +741,17 @@ namespace Spall
       /** Whether @p F is within the deformation limits. */
       bool within_limits(const Material::Tensor2 &F) const;
 
-      const Parameters           parameters;
-      const Idealization         idealization;
-      const Material::Interface &material;
-      ParticleCloud<dim>         cloud;
+      /** The material of each particle (assign_materials()). */
+      void assign_materials();
+
+      const Parameters   parameters;
+      const Idealization idealization;
+      Material::Library  library;
+      ParticleCloud<dim> cloud;
+      /** Whether a reference position is in the coupling zone (or empty). */
+      std::function<bool(const dealii::Point<dim> &)> in_zone;
+      /** The material of each particle; empty if there is one. */
+      std::vector<std::uint8_t> material_index;
 
       std::vector<unsigned int> input_index;
       std::vector<double>       particle_volume;

@@ -8,7 +8,7 @@
 #include <spall/base/config.h>
 #include <spall/base/idealization.h>
 #include <spall/fe/parameters.h>
-#include <spall/material/interface.h>
+#include <spall/material/library.h>
 
 #include <functional>
 #include <memory>
@@ -63,17 +63,32 @@ namespace Spall
       using WeightFunction = std::function<double(const dealii::Point<dim> &)>;
 
       /**
-       * The far field of @p material on the ranks of @p communicator; its
-       * cell loop in @p force_blocks fixed blocks on the threads
-       * (EFG/Force blocks: the forces depend on it, not on the threads),
-       * integrated as @p parameters say.
+       * The far field of @p materials (one model converts to a library of
+       * one; which cell has which is decided in setup(), from its material
+       * id and set_zone()) on the ranks of @p communicator; its cell loop
+       * in @p force_blocks fixed blocks on the threads (EFG/Force blocks:
+       * the forces depend on it, not on the threads), integrated as
+       * @p parameters say.
        */
-      Subdomain(const Idealization         idealization,
-                const Material::Interface &material,
-                const MPI_Comm             communicator,
-                const unsigned int         force_blocks = 1,
-                const Parameters          &parameters   = Parameters());
+      Subdomain(const Idealization       idealization,
+                const Material::Library &materials,
+                const MPI_Comm           communicator,
+                const unsigned int       force_blocks = 1,
+                const Parameters        &parameters   = Parameters());
       ~Subdomain();
+
+      /**
+       * Call before setup() when the materials have zone or far-field
+       * regions: @p in_zone says whether a cell's centre lies in the
+       * coupling zone.
+       */
+      void set_zone(std::function<bool(const dealii::Point<dim> &)> in_zone);
+
+      /** The materials of the cells. */
+      const Material::Library &materials() const;
+
+      /** The number of cells of each material, over all ranks. Collective. */
+      std::vector<unsigned int> material_counts() const;
 
       /**
        * Distribute the serial, unrefined @p mesh over the ranks, number the
@@ -145,18 +160,22 @@ namespace Spall
       double total_volume() const;
 
       /**
-       * Integral of state variable @p component over the locally owned cells
-       * (quadrature weights times the energy weight and 2 pi r, as in the
-       * internal force), summed over all ranks. Collective.
+       * Integral over the locally owned cells of state variable @p slot[k]
+       * of the points of material k (none where it is -1;
+       * Material::Library::slots()), with the quadrature weights times the
+       * energy weight and 2 pi r, as in the internal force, summed over
+       * all ranks. Collective.
        */
-      double integrate_state(const unsigned int component) const;
+      double integrate_state(const std::vector<int> &slot) const;
 
       /**
-       * Set state variable @p component of every quadrature point to @p value
-       * at its reference position (a random field of a material parameter,
+       * Set state variable @p component of every quadrature point of
+       * material @p material to @p value at its reference position (a
+       * random field of a material parameter,
        * Material::Interface::vary_per_point()). After setup().
        */
       void set_state_variable(
+        const unsigned int                                       material,
         const unsigned int                                       component,
         const std::function<double(const dealii::Point<dim> &)> &value);
 

@@ -88,11 +88,13 @@ namespace Spall
     public:
       /**
        * Fracture of @p particles (set up with enable_fracture()), whose
-       * material stores the damage as state variable @p damage_index.
+       * material k stores the damage as state variable @p damage_slot[k]
+       * (-1: it has none, and its particles do not crack;
+       * Material::Library::slots("damage")).
        */
-      CrackingParticles(const Parameters    &parameters,
-                        EFG::Subdomain<dim> &particles,
-                        const unsigned int   damage_index);
+      CrackingParticles(const Parameters       &parameters,
+                        EFG::Subdomain<dim>    &particles,
+                        const std::vector<int> &damage_slot);
 
       /**
        * Release, crack and rebuild after the force call at time @p t.
@@ -162,9 +164,9 @@ namespace Spall
       /** Bin index of @p x along each axis, clamped to the grid. */
       std::array<unsigned int, dim> bin_of(const dealii::Point<dim> &x) const;
 
-      const Parameters     parameters;
-      EFG::Subdomain<dim> &particles;
-      const unsigned int   damage_index;
+      const Parameters       parameters;
+      EFG::Subdomain<dim>   &particles;
+      const std::vector<int> damage_slot;
 
       std::vector<Crack<dim>> crack_list;
       /** Cracks whose rows update() has rebuilt. */

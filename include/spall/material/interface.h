@@ -211,7 +211,9 @@ namespace Spall
 
     /**
      * Declare subsection "Material" with "Model name" (the registry's names
-     * listed in its help) and one subsection per registered model.
+     * listed in its help), one subsection per registered model, and
+     * "Regions" (library.h: each region's subsection is declared once the
+     * scene has named it).
      */
     void declare_parameters(dealii::ParameterHandler &prm);
 
@@ -224,6 +226,30 @@ namespace Spall
     std::unique_ptr<Interface>
     create_material_model(dealii::ParameterHandler &prm,
                           const Effects            &effects);
+
+    /**
+     * Declare, in the current subsection, the entry "Model name" (the
+     * registry's names listed in its help) and one subsection per
+     * registered model. declare_parameters() does so in "Material".
+     */
+    void declare_model_choice(dealii::ParameterHandler &prm);
+
+    /**
+     * Create the model named by "Model name" in subsection @p path
+     * ("Material", "Material/Region zone") and parse its parameters from
+     * its subsection there. With @p require_effects, throw if it cannot
+     * simulate an effect that is on. Errors name their entry with @p path.
+     */
+    std::unique_ptr<Interface> create_model_in(dealii::ParameterHandler &prm,
+                                               const std::string        &path,
+                                               const Effects &effects,
+                                               const bool     require_effects);
+
+    /** Whether @p model can simulate @p effect (supported_effects()). */
+    bool supports_effect(const Interface &model, const std::string &effect);
+
+    /** The registered models that can simulate @p effect. */
+    std::vector<std::string> models_simulating(const std::string &effect);
 
     /** Names of all registered models. */
     std::vector<std::string> registered_model_names();

@@ -19,7 +19,7 @@
 #include <spall/efg/subdomain.h>
 #include <spall/fe/subdomain.h>
 #include <spall/fracture/cracking_particles.h>
-#include <spall/material/interface.h>
+#include <spall/material/library.h>
 
 #include <functional>
 #include <memory>
@@ -117,9 +117,13 @@ namespace Spall
   public:
     using Vector = std::vector<dealii::Tensor<1, dim>>;
 
-    Model(const ModelParameters     &parameters,
-          const Material::Interface &material,
-          const MPI_Comm             communicator);
+    /**
+     * The model of @p parameters, of the materials of @p materials (one
+     * model converts to a library of one).
+     */
+    Model(const ModelParameters   &parameters,
+          const Material::Library &materials,
+          const MPI_Comm           communicator);
     ~Model();
 
     /**
@@ -211,8 +215,8 @@ namespace Spall
     /**
      * In a coupled model: the far field's (the FE's) largest strength
      * ratio (outside the overlap band) with respect to the material of the
-     * particle zone
-     * (Material::Interface::strength_ratio()), and where it is (an FE
+     * particle zone (Material::Library::zone_material(),
+     * Material::Interface::strength_ratio()), and where it is (an FE
      * cell's centre). NaN without FE or particles or when the material has
      * no threshold. Collective.
      */
@@ -246,6 +250,19 @@ namespace Spall
      * names; 0 if there is none. Collective. Units: J.
      */
     double dissipated_energy() const;
+
+    /**
+     * Integral over the body of state variable @p name of the materials
+     * that have it, weighted as dissipated_energy(). Collective.
+     */
+    double integrate_state(const std::string &name) const;
+
+    /** The materials of the body. */
+    const Material::Library &
+    materials() const
+    {
+      return material;
+    }
 
     /**
      * Hourglass energy of the FE far field's reduced integration
@@ -315,11 +332,12 @@ namespace Spall
     unsigned int n_ranks() const;
 
     /**
-     * Set material state variable @p component of every particle and FE
-     * quadrature point to @p value at its reference position (a random
-     * field). After setup().
+     * Set state variable @p component of material @p material (an index
+     * into materials()) at every particle and FE quadrature point of it to
+     * @p value at its reference position (a random field). After setup().
      */
     void set_state_variable(
+      const unsigned int                                       material,
       const unsigned int                                       component,
       const std::function<double(const dealii::Point<dim> &)> &value);
 
@@ -384,9 +402,9 @@ namespace Spall
      */
     void update_fracture();
 
-    const ModelParameters      parameters;
-    const Material::Interface &material;
-    const MPI_Comm             communicator;
+    const ModelParameters   parameters;
+    const Material::Library material;
+    const MPI_Comm          communicator;
 
     std::unique_ptr<FE::Subdomain<dim>>        fe_domain;
     std::unique_ptr<EFG::Subdomain<dim>>       particle_domain;

@@ -6,7 +6,7 @@
 #include <spall/base/effects.h>
 #include <spall/checkpoint/parameters.h>
 #include <spall/checkpoint/store.h>
-#include <spall/material/interface.h>
+#include <spall/material/library.h>
 #include <spall/model/model.h>
 #include <spall/model/probes.h>
 #include <spall/output/output_parameters.h>
@@ -132,10 +132,14 @@ namespace Spall
     /** Subsection Stochastic: the random fields a run applies. */
     Stochastic::Parameters stochastic;
     /** The state variable of each field applied (Field sample >= 0). */
-    std::vector<unsigned int>                     field_state;
-    ModelParameters                               model_parameters;
-    std::unique_ptr<Material::Interface>          material;
-    std::string                                   material_name;
+    std::vector<unsigned int> field_state;
+    ModelParameters           model_parameters;
+    /** The body's material and those of its regions (Material/Regions). */
+    Material::MaterialSet materials;
+    /** The body's model (Material/Model name). */
+    std::string material_name;
+    /** The material of each random field applied. */
+    std::vector<unsigned int>                     field_material;
     std::unique_ptr<Model<dim>>                   model;
     std::unique_ptr<Probes<dim>>                  probes;
     dealii::Tensor<1, dim>                        gravity;

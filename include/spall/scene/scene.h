@@ -27,6 +27,13 @@ namespace Spall
      * entries, e.g. "spall --print-parameters".
      */
     std::string listing_command;
+    /**
+     * Declares the entries that depend on values of the file (the
+     * subsections of the regions Material/Regions names), or empty. The
+     * file is then parsed twice: once leniently to read those values, and
+     * strictly after this has declared what they call for.
+     */
+    std::function<void(dealii::ParameterHandler &)> declare_dependent;
   };
 
   /**
@@ -104,6 +111,17 @@ namespace Spall
     mutable dealii::ParameterHandler prm;
 
   private:
+    /**
+     * Apply @p overrides to prm; with @p lenient skip those that name no
+     * declared entry or give a bad value.
+     */
+    void apply_overrides(const ParameterFileKind        &kind,
+                         const std::vector<std::string> &overrides,
+                         const bool                      lenient);
+
+    /** Whether Material/Regions names the region @p name. */
+    bool region_is_named(const std::string &name) const;
+
     std::string              filename;
     std::string              input_text;
     std::vector<std::string> set_overrides;
