@@ -86,6 +86,11 @@ spall_benchmark(peri_indenter peri_indenter ${Python3_EXECUTABLE} --smoke
 # slab comparison at 2 cm cells to 60 us (doc/coupling.md has the real runs).
 spall_benchmark(oblique_reflection oblique_reflection ${Python3_EXECUTABLE}
   --angles 30 --waves P --spacing 0.02)
+# Issue 10's far field at its own resolution: the reflection at FE/EFG size
+# ratios 1 and 2 at 10 far-field cells per pulse (doc/coupling.md has 1, 2, 4
+# in 2D and 3D).
+spall_benchmark(size_ratio_reflection size_ratio_reflection ${Python3_EXECUTABLE}
+  --smoke)
 spall_benchmark(slab_coupled_vs_pure slab_coupled_vs_pure ${Python3_EXECUTABLE}
   --smoke)
 spall_benchmark(slab_coupled_vs_pure_probe_line slab_coupled_vs_pure

@@ -106,6 +106,20 @@ namespace Spall
           "face point; with 2 points per direction they are 2 (2D) or 4 "
           "(3D) per face and lock the band (doc/coupling.md, 'Oblique, "
           "shear and curved').");
+        prm.declare_entry(
+          "Particles per cell edge",
+          "1",
+          Patterns::Integer(1, 8),
+          "How many particles a converted zone cell becomes along each of "
+          "its edges: k^dim particles, the cell's reference cube cut into "
+          "k^dim equal parts, each a particle with its own faces (the "
+          "smoothed-gradient cells). So a far field k times coarser than "
+          "the particles meets the zone at the interface; the band's FE "
+          "cells are the coarse ones. With Geometry/Region = box the FE "
+          "mesh of a coupled run has cells of k x Geometry/Particle spacing "
+          "(the particles keep the spacing, as in Discretization = efg); "
+          "with Region = mesh the mesh is the far field's and the zone's "
+          "particles are k times finer. 1: one particle per cell.");
       }
       prm.leave_subsection();
     }
@@ -142,6 +156,7 @@ namespace Spall
       weight_profile = prm.get("Weight profile") == "layers"
                          ? WeightProfile::layers
                          : WeightProfile::depth;
+      particles_per_edge = prm.get_integer("Particles per cell edge");
       prm.leave_subsection();
       if (shape == Shape::box)
         {
@@ -356,6 +371,207 @@ namespace Spall
           }
         cloud.cell_measure.back() = measure / dim;
       }
+
+
+
+      /**
+       * The Q1 map of @p vertices (lexicographic, as deal.II orders a
+       * hypercube's) at the reference point @p xi of [0, 1]^dim: the point
+       * and the Jacobian dx/dxi.
+       */
+      template <int dim>
+      std::pair<Point<dim>, Tensor<2, dim>>
+      q1_map(const std::array<Point<dim>, GeometryInfo<dim>::vertices_per_cell>
+                              &vertices,
+             const Point<dim> &xi)
+      {
+        Point<dim>     x;
+        Tensor<2, dim> J;
+        for (unsigned int v = 0; v < vertices.size(); ++v)
+          {
+            double         N = 1;
+            Tensor<1, dim> dN;
+            for (unsigned int e = 0; e < dim; ++e)
+              dN[e] = 1;
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                const bool   upper = (v >> d) & 1;
+                const double f     = upper ? xi[d] : 1 - xi[d];
+                N *= f;
+                for (unsigned int e = 0; e < dim; ++e)
+                  dN[e] *= (e == d) ? (upper ? 1.0 : -1.0) : f;
+              }
+            for (unsigned int i = 0; i < dim; ++i)
+              {
+                x[i] += N * vertices[v][i];
+                for (unsigned int e = 0; e < dim; ++e)
+                  J[i][e] += vertices[v][i] * dN[e];
+              }
+          }
+        return {x, J};
+      }
+
+
+
+      /**
+       * The points and outward weighted normals (JxW n) of the face of
+       * sub-cube @p index (of the k^dim of the reference cube, k =
+       * @p per_edge) normal to reference direction @p e on @p side (0: low,
+       * 1: high), mapped by the Q1 map of @p vertices, with @p face_rule
+       * per direction.
+       */
+      template <int dim>
+      std::vector<std::pair<Point<dim>, Tensor<1, dim>>>
+      sub_face_points(
+        const std::array<Point<dim>, GeometryInfo<dim>::vertices_per_cell>
+                                            &vertices,
+        const unsigned int                   per_edge,
+        const std::array<unsigned int, dim> &index,
+        const unsigned int                   e,
+        const unsigned int                   side,
+        const Quadrature<1>                 &face_rule)
+      {
+        const double                                       k = per_edge;
+        const unsigned int                                 m = face_rule.size();
+        std::vector<std::pair<Point<dim>, Tensor<1, dim>>> points;
+        for (unsigned int q = 0; q < Utilities::pow(m, dim - 1); ++q)
+          {
+            Point<dim> xi;
+            double     w = 1;
+            for (unsigned int d = 0, rest = q; d < dim; ++d)
+              if (d == e)
+                xi[d] = (index[e] + side) / k;
+              else
+                {
+                  const unsigned int j = rest % m;
+                  rest /= m;
+                  xi[d] = (index[d] + face_rule.point(j)[0]) / k;
+                  w *= face_rule.weight(j) / k;
+                }
+            const auto [x, J] = q1_map(vertices, xi);
+            // Outward weighted normal: +-(cofactor of J) e_e.
+            const Tensor<2, dim> cofactor =
+              determinant(J) * transpose(invert(J));
+            Tensor<1, dim> wn;
+            for (unsigned int i = 0; i < dim; ++i)
+              wn[i] = (side == 1 ? w : -w) * cofactor[i][e];
+            points.emplace_back(x, wn);
+          }
+        return points;
+      }
+
+
+
+      /**
+       * The face points of face @p f of @p cell as the k^dim particles of
+       * the cell see it (k = @p per_edge): those of its k^(dim-1) sub-faces.
+       */
+      template <int dim, typename Iterator>
+      std::vector<std::pair<Point<dim>, Tensor<1, dim>>>
+      cell_face_points(const Iterator    &cell,
+                       const unsigned int f,
+                       const unsigned int per_edge,
+                       const unsigned int n_face_points)
+      {
+        constexpr unsigned int     nv = GeometryInfo<dim>::vertices_per_cell;
+        std::array<Point<dim>, nv> vertices;
+        for (unsigned int v = 0; v < nv; ++v)
+          vertices[v] = cell->vertex(v);
+        const QGauss<1>    face_rule(std::max(1u, n_face_points));
+        const unsigned int e = f / 2, side = f % 2;
+        std::vector<std::pair<Point<dim>, Tensor<1, dim>>> all;
+        for (unsigned int s = 0; s < Utilities::pow(per_edge, dim - 1); ++s)
+          {
+            std::array<unsigned int, dim> index;
+            for (unsigned int d = 0, rest = s; d < dim; ++d)
+              if (d == e)
+                index[d] = side == 0 ? 0 : per_edge - 1;
+              else
+                {
+                  index[d] = rest % per_edge;
+                  rest /= per_edge;
+                }
+            const auto points = sub_face_points<dim>(
+              vertices, per_edge, index, e, side, face_rule);
+            all.insert(all.end(), points.begin(), points.end());
+          }
+        return all;
+      }
+
+
+
+      /**
+       * The k^dim particles of @p cell (k = @p per_edge): its reference
+       * cube cut into k^dim equal sub-cubes, each a particle at the
+       * centroid of its image (2 Gauss points per direction), with the
+       * faces of its image (@p n_face_points Gauss points per direction)
+       * and the measure from the divergence theorem over them, as
+       * add_cell_particle() makes one. A sub-cube's face on the cell's face
+       * f gets @p face_id(f), the others are interior faces.
+       */
+      template <int dim, typename Iterator, typename FaceId>
+      void
+      add_cell_particles(const Iterator          &cell,
+                         const unsigned int       per_edge,
+                         const unsigned int       n_face_points,
+                         const FaceId            &face_id,
+                         EFG::ParticleCloud<dim> &cloud)
+      {
+        constexpr unsigned int     nv = GeometryInfo<dim>::vertices_per_cell;
+        std::array<Point<dim>, nv> vertices;
+        for (unsigned int v = 0; v < nv; ++v)
+          vertices[v] = cell->vertex(v);
+        const double     k = per_edge;
+        const QGauss<1>  volume_rule(2), face_rule(std::max(1u, n_face_points));
+        const Point<dim> x0      = vertices[0];
+        const unsigned int n_sub = Utilities::pow(per_edge, dim);
+        for (unsigned int s = 0; s < n_sub; ++s)
+          {
+            std::array<unsigned int, dim> index;
+            for (unsigned int d = 0, rest = s; d < dim; ++d, rest /= per_edge)
+              index[d] = rest % per_edge;
+            // Volume and centroid of the sub-cube's image.
+            double         volume = 0;
+            Tensor<1, dim> moment;
+            for (unsigned int q = 0; q < Utilities::pow(2u, dim); ++q)
+              {
+                Point<dim> xi;
+                double     w = 1;
+                for (unsigned int d = 0; d < dim; ++d)
+                  {
+                    const unsigned int j = (q >> d) & 1;
+                    xi[d] = (index[d] + volume_rule.point(j)[0]) / k;
+                    w *= volume_rule.weight(j) / k;
+                  }
+                const auto [x, J] = q1_map(vertices, xi);
+                const double dV   = determinant(J) * w;
+                volume += dV;
+                moment += dV * (x - x0);
+              }
+            cloud.add_particle(x0 + moment / volume,
+                               0.0,
+                               std::pow(volume, 1.0 / dim),
+                               cell->material_id());
+            // Its faces: normal e, side 0 (xi_e low) or 1 (high).
+            double measure = 0;
+            for (unsigned int e = 0; e < dim; ++e)
+              for (unsigned int side = 0; side < 2; ++side)
+                {
+                  const unsigned int plane = index[e] + side;
+                  const unsigned int id    = plane == 0 ? face_id(2 * e)
+                                             : plane == per_edge
+                                               ? face_id(2 * e + 1)
+                                               : EFG::interior_face;
+                  for (const auto &[x, wn] : sub_face_points<dim>(
+                         vertices, per_edge, index, e, side, face_rule))
+                    {
+                      cloud.add_face_point(x, wn, id);
+                      measure += (x - x0) * wn;
+                    }
+                }
+            cloud.cell_measure.back() = measure / dim;
+          }
+      }
     } // namespace
 
 
@@ -524,30 +740,41 @@ namespace Spall
         fe,
         QGauss<dim - 1>(std::max(1u, face_quadrature_points)),
         update_quadrature_points | update_normal_vectors | update_JxW_values);
-      FEValues<dim> cell_values(mapping,
+      FEValues<dim>      cell_values(mapping,
                                 fe,
                                 QGauss<dim>(2),
                                 update_quadrature_points | update_JxW_values);
+      const unsigned int per_edge = parameters.particles_per_edge;
       for (const auto &cell : mesh.active_cell_iterators())
         if (in_zone[cell->active_cell_index()])
-          add_cell_particle<dim>(
-            cell,
-            face_values,
-            cell_values,
-            [&](const unsigned int f) -> unsigned int {
+          {
+            const auto face_id = [&](const unsigned int f) -> unsigned int {
               if (cell->face(f)->at_boundary())
                 return cell->face(f)->boundary_id();
               return in_zone[cell->neighbor(f)->active_cell_index()]
                        ? EFG::interior_face
                        : interface_boundary_id;
-            },
-            result.particles);
-      // Weights per cell, and the coupling points: the face points of
-      // every face across which the particles' weight 1 - alpha jumps
-      // (including the zone's interface, where it jumps from 0).
+            };
+            if (per_edge == 1)
+              add_cell_particle<dim>(
+                cell, face_values, cell_values, face_id, result.particles);
+            else
+              add_cell_particles<dim>(cell,
+                                      per_edge,
+                                      face_quadrature_points,
+                                      face_id,
+                                      result.particles);
+          }
+      // Weights per cell (each particle has its cell's), and the coupling
+      // points: the face points of every face across which the particles'
+      // weight 1 - alpha jumps (including the zone's interface, where it
+      // jumps from 0).
+      const unsigned int per_cell = Utilities::pow(per_edge, dim);
       for (const auto &cell : mesh.active_cell_iterators())
         if (in_zone[cell->active_cell_index()])
-          result.particle_fe_weight.push_back(alpha[cell->active_cell_index()]);
+          for (unsigned int p = 0; p < per_cell; ++p)
+            result.particle_fe_weight.push_back(
+              alpha[cell->active_cell_index()]);
       for (const auto &cell : mesh.active_cell_iterators())
         if (in_zone[cell->active_cell_index()])
           for (const unsigned int f : cell->face_indices())
@@ -561,13 +788,29 @@ namespace Spall
               if (std::abs((1 - alpha[i]) - w_other) < 1e-12 ||
                   (in_zone[j] && j < i))
                 continue;
-              face_values.reinit(cell, f);
-              for (unsigned int q = 0; q < face_values.n_quadrature_points; ++q)
+              // The tie points are the particles' face points on f (the
+              // points of the smoothed-gradient integrals whose weight
+              // jumps there), so that the multipliers balance both sides
+              // exactly (the patch test).
+              if (per_edge == 1)
                 {
-                  result.coupling_points.push_back(
-                    face_values.quadrature_point(q));
-                  result.coupling_point_weight.push_back(face_values.JxW(q));
+                  face_values.reinit(cell, f);
+                  for (unsigned int q = 0; q < face_values.n_quadrature_points;
+                       ++q)
+                    {
+                      result.coupling_points.push_back(
+                        face_values.quadrature_point(q));
+                      result.coupling_point_weight.push_back(
+                        face_values.JxW(q));
+                    }
                 }
+              else
+                for (const auto &[x, wn] : cell_face_points<dim>(
+                       cell, f, per_edge, face_quadrature_points))
+                  {
+                    result.coupling_points.push_back(x);
+                    result.coupling_point_weight.push_back(wn.norm());
+                  }
               result.coupling_face_start.push_back(
                 result.coupling_points.size());
             }
@@ -575,6 +818,8 @@ namespace Spall
         std::ostringstream s;
         s << result.particles.n_particles()
           << " particles converted from the FE cells of the EFG zone";
+        if (per_cell > 1)
+          s << " (" << per_cell << " per cell)";
         result.particles.description = s.str();
       }
 
@@ -619,8 +864,8 @@ namespace Spall
           if (result.particle_fe_weight[i] > 0)
             band += result.particles.cell_measure[i];
         }
-      result.band_fraction             = all > 0 ? band / all : 0;
-      result.n_zone_cells              = result.particles.n_particles();
+      result.band_fraction = all > 0 ? band / all : 0;
+      result.n_zone_cells  = result.particles.n_particles() / per_cell;
       std::vector<Point<dim>> vertices = mesh.get_vertices();
       GridTools::delete_unused_vertices(vertices, cells, subcell_data);
       result.fe_mesh = std::make_unique<Triangulation<dim>>();

@@ -305,8 +305,13 @@ namespace Spall
             lower[d] = geometry.lower_corner[d];
             upper[d] = geometry.upper_corner[d];
           }
-        const auto n =
-          EFG::lattice_subdivisions<dim>(lower, upper, geometry.spacing);
+        // A coupled model's far field is Coupling/Particles per cell edge
+        // times coarser than the particles its zone cells become.
+        const double cell_size =
+          parameters.discretization == Discretization::coupled
+            ? geometry.spacing * parameters.coupling.particles_per_edge
+            : geometry.spacing;
+        const auto n = EFG::lattice_subdivisions<dim>(lower, upper, cell_size);
         dealii::GridGenerator::subdivided_hyper_rectangle(
           mesh,
           std::vector<unsigned int>(n.begin(), n.end()),

@@ -301,3 +301,38 @@ TEST(CouplingPatchTest, Coupled3DBallReducedIntegration)
                 1e-8,
                 "subsection FE\n  set Integration = reduced\nend\n");
 }
+
+
+// A far field coarser than the particles (Coupling/Particles per cell edge
+// = k, issue 10): every zone cell becomes k^dim particles, the band's FE
+// cells are k times coarser than the particles, and the patch test stays
+// exact across the overlap.
+TEST(CouplingPatchTest, Coupled2DTwoParticlesPerEdge)
+{
+  patch_test<2>(
+    "coupled",
+    false,
+    "layers",
+    1e-8,
+    "subsection Coupling\n  set Particles per cell edge = 2\nend\n");
+}
+
+TEST(CouplingPatchTest, Coupled2DDiscThreeParticlesPerEdge)
+{
+  patch_test<2>(
+    "coupled",
+    true,
+    "layers",
+    1e-8,
+    "subsection Coupling\n  set Particles per cell edge = 3\nend\n");
+}
+
+TEST(CouplingPatchTest, Coupled3DBallTwoParticlesPerEdge)
+{
+  patch_test<3>(
+    "coupled",
+    true,
+    "layers",
+    1e-8,
+    "subsection Coupling\n  set Particles per cell edge = 2\nend\n");
+}

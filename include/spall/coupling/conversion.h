@@ -66,6 +66,13 @@ namespace Spall
         face_points
       };
       TieRows tie_rows = TieRows::face_mean;
+      /**
+       * Particles per edge of a converted cell: each zone cell becomes
+       * k^dim particles (its reference cube cut into k^dim), so that a
+       * coarse far field meets a fine zone. With Geometry/Region = box the
+       * FE mesh then has cells of k times Geometry/Particle spacing.
+       */
+      unsigned int particles_per_edge = 1;
 
       static void declare_parameters(dealii::ParameterHandler &prm);
       void        parse_parameters(dealii::ParameterHandler &prm,
@@ -194,7 +201,8 @@ namespace Spall
        * Set by convert_zone() (the particles may be moved out later).
        */
       double band_fraction = 0;
-      /** Number of cells of the zone (particles made). */
+      /** Number of cells of the zone (each made particles_per_edge^dim
+       * particles). */
       unsigned int n_zone_cells = 0;
 
       /**
