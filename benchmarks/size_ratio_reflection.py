@@ -30,7 +30,9 @@ benchmarks/size_ratio_reflection) runs k = 1, 2 at 10 sizes into
 ./size_ratio_reflection-smoke. Each 2D run takes a second or two.
 """
 import argparse, csv, json, math, os, subprocess, sys, tempfile
-from spall_csv import read_csv, interpolate  # noqa: E402
+from spall_csv import read_csv  # noqa: E402
+# The same scene, window and arrival as the equal-size study.
+from interface_reflection import window_energy, arrival  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, '..'))
@@ -38,7 +40,7 @@ SCENE = os.path.join(ROOT, 'parameter_files', 'wave-bar-coupled.prm')
 
 RHO, E, NU, V = 2440.0, 35.7e9, 0.2, 1.0
 C = math.sqrt(E * (1 - NU) / ((1 + NU) * (1 - 2 * NU)) / RHO)
-X_A, X_B, ZONE_START = 0.4, 1.4, 0.8
+X_B = 1.4
 END_TIME = 5.1e-4
 
 
@@ -83,25 +85,9 @@ def run(binary, scratch, dim, disc, H, k, sizes):
             + summary['timers'].get('time integration', 0.0)}
 
 
-def reflection(a, b, T):
-    t0, t1 = X_A / C + 1.05 * T, (2 * ZONE_START + X_A) / C
-    n = 4000
-    s = 0.0
-    for i in range(n + 1):
-        t = t0 + (t1 - t0) * i / n
-        d = interpolate(a['t'], a['vA'], t) - interpolate(b['t'], b['vA'], t)
-        s += d * d * (t1 - t0) / n
-    return s / (3 * T * V * V / 8)
-
-
 def arrival_and_peak(s):
-    peak = max(-x for x in s['sB'])
-    t, f = s['t'], s['sB']
-    for k in range(1, len(t)):
-        if -f[k] >= 0.5 * peak:
-            return (t[k - 1] + (0.5 * peak + f[k - 1]) / (f[k - 1] - f[k]) * (t[k] - t[k - 1]),
-                    peak)
-    return float('nan'), peak
+    """Half-peak arrival of -s_xx at probe 1 and its peak."""
+    return arrival(s), max(-x for x in s['sB'])
 
 
 def main():
@@ -133,7 +119,7 @@ def main():
                 exact = X_B / C + T / 4
                 rows.append({'dim': a.dim, 'H': a.spacing, 'sizes': s, 'ratio': k,
                              'n_particles': c['n_particles'], 'n_fe_cells': c['n_fe_cells'],
-                             'reflection': reflection(c, fe, T),
+                             'reflection': window_energy(c, fe, T),
                              'arrival_error': t_c / exact - 1,
                              'fe_arrival_error': t_fe / exact - 1,
                              'peak_vs_fe': peak_c / peak_fe - 1,
