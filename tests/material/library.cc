@@ -120,6 +120,21 @@ TEST(MaterialLibrary, EachRegionHasItsOwnModelAndParameters)
 
 
 
+TEST(MaterialLibrary, MaterialIdBeforeZoneInAnyOrder)
+{
+  // The material id region listed first: the zone does not override it.
+  ParameterFile file = parse(scene_text, {"Material/Regions=3, zone"});
+  Material::MaterialSet set =
+    Material::create_materials(file.prm, effects(file));
+  ASSERT_EQ(set.library->label(1), "material id 3");
+  EXPECT_EQ(set.library->index(3, true), 1u);
+  EXPECT_EQ(set.library->index(3, false), 1u);
+  EXPECT_EQ(set.library->index(0, true), 2u);
+  EXPECT_EQ(set.library->index(0, false), 0u);
+}
+
+
+
 TEST(MaterialLibrary, RegionsFromTheCommandLine)
 {
   // The regions and their entries from --set alone.
