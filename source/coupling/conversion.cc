@@ -73,7 +73,9 @@ namespace Spall
                           "bridging-domain weights blend them. 0 means two "
                           "particle support radii: 2 x EFG/Dilation x the "
                           "mean size of the zone cells at the interface "
-                          "(doc/design.md §5). Units: m.");
+                          "(doc/design.md §5; with Particles per cell edge "
+                          "k, 2k support radii of the particles). Units: "
+                          "m.");
         prm.declare_entry(
           "Weight profile",
           "layers",

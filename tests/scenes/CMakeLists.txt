@@ -42,6 +42,22 @@ spall_cli_test(materials_per_region
   --file-matches two-material-bar/summary.json [=[^    "zone": \{$]=]
   --file-matches two-material-bar/summary.json [=["status": "completed"]=]
   -- ${BIN} --set "Time/End time=2e-5" two-material-bar.prm)
+# A random field of a region's model: the zone's viscous damage takes its
+# tensile strength per point, the body (linear elastic) has none.
+spall_cli_test(random_field_of_a_region
+  --copy ${CMAKE_SOURCE_DIR}/parameter_files/two-material-bar.prm
+  --stdout [=[^  random field Material/Region zone/Viscous damage/Tensile strength: lognormal\(3530000, 0\.18\)]=]
+  --stdout [=[, material linear elastic. zone: viscous damage$]=]
+  --file-matches two-material-bar/summary.json [=["status": "completed"]=]
+  --file-matches two-material-bar/particles-00000.vtu [=[Name="tensile strength"]=]
+  --file-matches two-material-bar/particles-00000.vtu [=[Name="material"]=]
+  -- ${BIN} --set "Time/End time=3e-5"
+     --set "Material/Region zone/Model name=viscous damage"
+     --set "Material/Region zone/Viscous damage/Preset=hanchak 48 MPa"
+     --set "Effects/Damage=true"
+     --set "Stochastic/Random fields=Material/Region zone/Viscous damage/Tensile strength: lognormal(3.53e6, 0.18), 0.05"
+     --set "Stochastic/Field sample=0"
+     two-material-bar.prm)
 spall_cli_test(region_entry_without_region
   --copy ${CMAKE_SOURCE_DIR}/parameter_files/two-material-bar.prm
   --exit 1
@@ -449,6 +465,18 @@ spall_cli_test(mesh_parameters_thickness_0.3
 # ones as shipped (seconds); the 3D quarter ones at 1 cm (seconds; every
 # entry but the size is theirs), and as shipped under the label "long"
 # (about a minute each on the project's machine, more when it is loaded).
+# The coarse far field of doc/performance.md (issue 10): the 3D quarter
+# coupled scene on the 8 mm mesh with 2 particles per cell edge validates
+# with its 14,536 particles of 4 mm and 8,096 FE cells (seconds).
+spall_cli_test(validate_hanchak_3d_coarse_far_field
+  --stdout [=[FE: 8096 Q1 cells, .* EFG: 14536 particles converted from the FE cells of the EFG zone \(8 per cell\)]=]
+  --stdout [=[hanchak-48MPa-3d-quarter-coupled\.prm: valid$]=]
+  -- ${BIN} --validate --set "FE/Integration=reduced"
+     --set "Geometry/Mesh/Mesh size=0.008"
+     --set "Coupling/Particles per cell edge=2"
+     --set "Projectile/Striking velocity=749"
+     ${CMAKE_SOURCE_DIR}/parameter_files/hanchak-48MPa-3d-quarter-coupled.prm)
+
 file(GLOB SPALL_HANCHAK_SCENES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/parameter_files/hanchak-*MPa-*.prm)
 foreach(scene ${SPALL_HANCHAK_SCENES})
