@@ -476,6 +476,18 @@ spall_cli_test(validate_hanchak_3d_coarse_far_field
      --set "Coupling/Particles per cell edge=2"
      --set "Projectile/Striking velocity=749"
      ${CMAKE_SOURCE_DIR}/parameter_files/hanchak-48MPa-3d-quarter-coupled.prm)
+# ... and the one 5.4 times cheaper than the seed-style scene: the 12 mm mesh,
+# 3 particles per cell edge, the band at two particle support radii.
+spall_cli_test(validate_hanchak_3d_coarse_far_field_k3
+  --stdout [=[FE: 2655 Q1 cells, .* EFG: 15795 particles converted from the FE cells of the EFG zone \(27 per cell\)]=]
+  --stdout [=[overlap band 0\.0128 m wide, 195 cells]=]
+  --stdout [=[hanchak-48MPa-3d-quarter-coupled\.prm: valid$]=]
+  -- ${BIN} --validate --set "FE/Integration=reduced"
+     --set "Geometry/Mesh/Mesh size=0.012"
+     --set "Coupling/Particles per cell edge=3"
+     --set "Coupling/Overlap width=0.0128"
+     --set "Projectile/Striking velocity=749"
+     ${CMAKE_SOURCE_DIR}/parameter_files/hanchak-48MPa-3d-quarter-coupled.prm)
 
 file(GLOB SPALL_HANCHAK_SCENES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/parameter_files/hanchak-*MPa-*.prm)
