@@ -123,7 +123,7 @@ TEST(MaterialLibrary, EachRegionHasItsOwnModelAndParameters)
 TEST(MaterialLibrary, MaterialIdBeforeZoneInAnyOrder)
 {
   // The material id region listed first: the zone does not override it.
-  ParameterFile file = parse(scene_text, {"Material/Regions=3, zone"});
+  ParameterFile         file = parse(scene_text, {"Material/Regions=3, zone"});
   Material::MaterialSet set =
     Material::create_materials(file.prm, effects(file));
   ASSERT_EQ(set.library->label(1), "material id 3");
