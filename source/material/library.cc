@@ -1,4 +1,5 @@
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/utilities.h>
 
 #include <spall/base/effects.h>
 #include <spall/base/input_error.h>
@@ -15,16 +16,6 @@ namespace Spall
   {
     namespace
     {
-      std::string
-      trimmed(const std::string &s)
-      {
-        const auto begin = s.find_first_not_of(" \t");
-        if (begin == std::string::npos)
-          return "";
-        const auto end = s.find_last_not_of(" \t");
-        return s.substr(begin, end - begin + 1);
-      }
-
       /** "Region zone", "Region 2": the subsection of a region. */
       std::string
       region_subsection(const RegionKey &key)
@@ -65,8 +56,9 @@ namespace Spall
         {
           const std::size_t comma =
             std::min(list.find(',', start), list.size());
-          const std::string item = trimmed(list.substr(start, comma - start));
-          start                  = comma + 1;
+          const std::string item =
+            dealii::Utilities::trim(list.substr(start, comma - start));
+          start = comma + 1;
           if (item.empty())
             {
               if (comma < list.size() || !keys.empty())
@@ -325,15 +317,13 @@ namespace Spall
                     const std::uint8_t  *material,
                     std::vector<double> &scratch) const
     {
-      const unsigned int n_state = n_state_variables();
-      if (material == nullptr || models.size() == 1)
+      // One material: its own layout is the stride (no count per call).
+      if (models.size() == 1)
         {
-          if (models[0]->n_state_variables() == n_state)
-            {
-              models[0]->update(batch);
-              return;
-            }
+          models[0]->update(batch);
+          return;
         }
+      const unsigned int n_state = n_state_variables();
       for (std::size_t i = 0; i < batch.n;)
         {
           const unsigned int k = material ? material[i] : 0;
@@ -438,9 +428,10 @@ namespace Spall
                                   path);
         }
 
-      // Every effect that is on needs a model that simulates it.
+      // Every effect that is on needs a model that simulates it (one
+      // material was checked by create_model_in()).
       for (const std::string &effect : Effects::material_effect_names())
-        if (effects.is_on(effect))
+        if (!keys.empty() && effects.is_on(effect))
           {
             bool simulated = false;
             for (const auto &model : set.models)

@@ -96,7 +96,9 @@ namespace
     EXPECT_GT(interface_area_1, 0);
     // The sub-faces are planar pieces of the cell's bilinear faces: in 3D
     // the Gauss rule integrates them as exactly as the cell's own.
-    EXPECT_NEAR(interface_area_k, interface_area_1, 1e-3 * interface_area_1);
+    // Measured: 4.5e-6 relative in 3D (the bilinear faces are not flat),
+    // round-off in 2D.
+    EXPECT_NEAR(interface_area_k, interface_area_1, 2e-5 * interface_area_1);
     // The far-field mesh is the same.
     EXPECT_EQ(many.fe_mesh->n_active_cells(), one.fe_mesh->n_active_cells());
   }
