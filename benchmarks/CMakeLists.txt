@@ -91,6 +91,9 @@ spall_benchmark(oblique_reflection oblique_reflection ${Python3_EXECUTABLE}
 # in 2D and 3D).
 spall_benchmark(size_ratio_reflection size_ratio_reflection ${Python3_EXECUTABLE}
   --smoke)
+# Issue 10's subcycling: 400 steps of the graded beam with and without it
+# (doc/performance.md has the 20,000-step rounds).
+spall_benchmark(subcycling subcycling ${Python3_EXECUTABLE} --smoke)
 spall_benchmark(slab_coupled_vs_pure slab_coupled_vs_pure ${Python3_EXECUTABLE}
   --smoke)
 spall_benchmark(slab_coupled_vs_pure_probe_line slab_coupled_vs_pure

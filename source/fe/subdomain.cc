@@ -113,10 +113,45 @@ namespace Spall
       void setup_points(const WeightFunction &weight);
       /** The cell data of reduced integration (setup()). */
       void setup_reduced();
-      void apply(const DistVector &src,
-                 DistVector       &dst,
-                 const double      dt,
-                 const bool        probe);
+      /**
+       * Subcycling: the level of each owned node and the level its batch
+       * is evaluated on of each active cell (by active cell index, for
+       * MatrixFree's vectorization categories); empty without it.
+       */
+      std::vector<unsigned int> setup_levels(const WeightFunction &weight);
+      /** The runs of batches of each level (level_runs), after
+       * MatrixFree is built. */
+      void setup_level_runs();
+      void apply(const DistVector  &src,
+                 DistVector        &dst,
+                 const double       dt,
+                 const bool         probe,
+                 const unsigned int level);
+      /**
+       * Subcycling: the largest eigenvalue of M^-1 K of the nodes on
+       * levels @p min_level and up, the others fixed (power iteration,
+       * 40 steps, from a checkerboard on the nodes). Units: 1/s^2.
+       * Collective.
+       */
+      double largest_eigenvalue(const unsigned int   min_level,
+                                std::vector<double> *mode = nullptr);
+      /**
+       * Subcycling: demote the cells around the nodes where @p mode (per
+       * owned node) is at least a quarter of its largest value to at most
+       * level @p level (in level_cap, by active cell index, owned and
+       * ghost cells alike).
+       */
+      void cap_levels(const std::vector<double> &mode,
+                      const unsigned int         level);
+      /** Subcycling: a cell is on level l if 2^l times this margin times
+       * the smallest cell's estimate is at most its own, and l is at most
+       * its cap. */
+      double                    level_margin = 1.05;
+      std::vector<unsigned int> level_cap;
+      /** Subcycling: the eigenvalue of the rest of the model, and the
+       * levels the far field's finest cells are raised by for it. */
+      double       reference_eigenvalue = 0;
+      unsigned int level_offset         = 0;
       /**
        * The internal forces of the cell batches @p range with one point
        * per cell (reduced integration): the material at the mean
@@ -259,8 +294,28 @@ namespace Spall
       std::vector<unsigned int> cell_dof_index;
       /** This rank's hourglass energy: stored (stiffness), dissipated. */
       double hourglass_stored = 0, hourglass_dissipated = 0;
-      /** Per force block: stored, dissipated in the last apply(). */
+      /** Per force block and level: stored, dissipated in the last
+       * apply(). */
       std::vector<std::array<double, 2>> block_hourglass;
+      /** The stored hourglass energy of each level at its last
+       * evaluation. */
+      std::vector<double> level_stored;
+
+      /** Subcycling: the largest level (0: off), which cells stay on the
+       * global step, the level of each owned node and of each batch, and
+       * the largest level over all ranks. */
+      unsigned int                                    max_level = 0;
+      std::function<bool(const Point<dim> &, double)> on_global_step;
+      std::vector<unsigned char>                      node_level, batch_level;
+      /** The evaluation level of each owned cell, by active cell index. */
+      std::vector<unsigned int> cell_level;
+      unsigned int              top_level = 0;
+      /**
+       * Per level E = 0 ... top_level: the batches evaluated when the
+       * nodes of levels up to E advance, as runs {first, end, level} of
+       * one level each (one run {0, n_batches, 0} without subcycling).
+       */
+      std::vector<std::vector<std::array<unsigned int, 3>>> level_runs;
 
       /** Mean Cauchy stress over the quadrature points of a lane. */
       Material::Tensor2
@@ -310,6 +365,10 @@ namespace Spall
       cell_weight = weight;
       for (const auto id : mesh.get_boundary_ids())
         boundary_id_set.insert(id);
+      // A second setup (subcycling's wider margin) starts afresh.
+      matrix_free.clear();
+      dof_handler.clear();
+      triangulation.clear();
       triangulation.copy_triangulation(mesh);
       dof_handler.distribute_dofs(fe);
 
@@ -348,6 +407,9 @@ namespace Spall
       typename MatrixFree<dim, double>::AdditionalData data;
       data.tasks_parallel_scheme =
         MatrixFree<dim, double>::AdditionalData::partition_partition;
+      // Subcycling: a batch holds cells of one level only.
+      data.cell_vectorization_category          = setup_levels(weight);
+      data.cell_vectorization_categories_strict = true;
       data.mapping_update_flags =
         update_gradients | update_JxW_values | update_quadrature_points;
       matrix_free.reinit(
@@ -377,6 +439,7 @@ namespace Spall
         point_weight.assign(n_points, 0.0);
 
       setup_points(weight);
+      setup_level_runs();
       for (std::size_t p = 0; p < n_points; ++p)
         library.initialize_state(material_of(p), state.data() + p * n_state);
       if (reduced())
@@ -428,6 +491,282 @@ namespace Spall
               throw InputError("", s.str());
             }
         }
+    }
+
+
+
+    template <int dim>
+    std::vector<unsigned int>
+    Subdomain<dim>::Implementation::setup_levels(const WeightFunction &weight)
+    {
+      node_level.clear();
+      top_level = 0;
+      if (max_level == 0)
+        return {};
+      // A Q1 cell's stable step with lumped mass goes as
+      // 1 / (c sqrt(sum_d 1 / l_d^2)) with l_d its extent in reference
+      // direction d (a rectangle's highest mode); l_d is the shortest of
+      // its edges in that direction, which errs on the safe side for
+      // distorted cells.
+      const unsigned int  n_cells = triangulation.n_active_cells();
+      std::vector<double> estimate(n_cells, 0.0);
+      std::vector<char>   pinned(n_cells, 0);
+      double              smallest = std::numeric_limits<double>::max();
+      for (const auto &cell : triangulation.active_cell_iterators())
+        if (cell->is_locally_owned() || cell->is_ghost())
+          {
+            std::array<double, dim> extent;
+            extent.fill(std::numeric_limits<double>::max());
+            for (const unsigned int l : cell->line_indices())
+              {
+                const unsigned int v0 =
+                  GeometryInfo<dim>::line_to_cell_vertices(l, 0);
+                const unsigned int v1 =
+                  GeometryInfo<dim>::line_to_cell_vertices(l, 1);
+                const unsigned int d =
+                  (v0 ^ v1) == 1 ? 0 : ((v0 ^ v1) == 2 ? 1 : 2);
+                extent[d] =
+                  std::min(extent[d],
+                           cell->vertex(v0).distance(cell->vertex(v1)));
+              }
+            double sum = 0;
+            for (unsigned int d = 0; d < dim; ++d)
+              sum += 1 / (extent[d] * extent[d]);
+            const unsigned int k = cell->active_cell_index();
+            estimate[k] =
+              1 / (std::sqrt(sum) *
+                   library[material_of_cell(cell)].reference_wave_speed());
+            pinned[k] = (weight && weight(cell->center()) < 1.0) ||
+                        (on_global_step &&
+                         on_global_step(cell->center(), cell->diameter()));
+            if (cell->is_locally_owned())
+              smallest = std::min(smallest, estimate[k]);
+          }
+      smallest = Utilities::MPI::min(smallest, communicator);
+
+
+      IndexSet relevant;
+      DoFTools::extract_locally_relevant_dofs(dof_handler, relevant);
+      // The cells next to the overlap band (a vertex in common) stay on the
+      // global step too: the ties on the band's outer faces may take their
+      // shape functions.
+      {
+        DistVector band(dof_handler.locally_owned_dofs(),
+                        relevant,
+                        communicator);
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          if (cell->is_locally_owned() && weight &&
+              weight(cell->center()) < 1.0)
+            for (const unsigned int v : cell->vertex_indices())
+              band(cell->vertex_dof_index(v, 0)) = 1;
+        band.compress(VectorOperation::max);
+        band.update_ghost_values();
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          if (cell->is_locally_owned() || cell->is_ghost())
+            for (const unsigned int v : cell->vertex_indices())
+              if (band(cell->vertex_dof_index(v, 0)) > 0)
+                pinned[cell->active_cell_index()] = 1;
+      }
+
+      // Each owned node takes the finest level of the cells around it
+      // (owned and ghost cells hold all of them); the ghosts' levels come
+      // from their owners.
+      DistVector      levels(dof_handler.locally_owned_dofs(),
+                        relevant,
+                        communicator);
+      const IndexSet &owned = dof_handler.locally_owned_dofs();
+      for (const types::global_dof_index i : owned)
+        levels(i) = max_level;
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned() || cell->is_ghost())
+          {
+            const unsigned int k = cell->active_cell_index();
+            // 2^level estimates of the smallest fit into the cell's (with a
+            // margin; Subdomain::setup() checks each level's stable step
+            // by power iteration and widens it if needed).
+            unsigned int level = 0;
+            if (!pinned[k])
+              {
+                const unsigned int top = std::min(max_level, level_cap[k]);
+                level                  = std::min(level_offset, top);
+                while (level < top &&
+                       std::ldexp(level_margin * smallest,
+                                  level + 1 - level_offset) <= estimate[k])
+                  ++level;
+              }
+            for (const unsigned int v : cell->vertex_indices())
+              {
+                const types::global_dof_index d0 = cell->vertex_dof_index(v, 0);
+                if (owned.is_element(d0))
+                  levels(d0) = std::min<double>(levels(d0), level);
+              }
+          }
+      levels.update_ghost_values();
+      node_level.assign(n_owned_nodes, 0);
+      unsigned int top = 0;
+      for (unsigned int k = 0; k < n_owned_nodes; ++k)
+        {
+          node_level[k] = static_cast<unsigned char>(
+            levels(first_owned + types::global_dof_index(dim) * k));
+          top = std::max<unsigned int>(top, node_level[k]);
+        }
+      top_level = Utilities::MPI::max(top, communicator);
+
+      // A cell is evaluated whenever one of its nodes advances: on the
+      // finest level of its nodes.
+      std::vector<unsigned int> category(n_cells, 0);
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            unsigned int level = max_level;
+            for (const unsigned int v : cell->vertex_indices())
+              level =
+                std::min<unsigned int>(level,
+                                       levels(cell->vertex_dof_index(v, 0)));
+            category[cell->active_cell_index()] = level;
+          }
+      cell_level = category;
+      return category;
+    }
+
+
+
+    template <int dim>
+    double
+    Subdomain<dim>::Implementation::largest_eigenvalue(
+      const unsigned int   min_level,
+      std::vector<double> *mode)
+    {
+      const unsigned int n = n_owned_nodes;
+      std::vector<char>  free(n);
+      for (unsigned int k = 0; k < n; ++k)
+        free[k] = node_level[k] >= min_level;
+      // A checkerboard on the node spacing, perturbed by the position (as
+      // Model::max_eigenvalue_estimate()).
+      DistVector z, f0, f1;
+      matrix_free.initialize_dof_vector(z);
+      matrix_free.initialize_dof_vector(f0);
+      matrix_free.initialize_dof_vector(f1);
+      double h_min = std::numeric_limits<double>::max();
+      for (unsigned int k = 0; k < n; ++k)
+        {
+          long   parity = 0;
+          double phase  = 1.0;
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              parity += std::lround(node_position[k][d] / spacing[k]);
+              phase += (7.1 + 3.3 * d) * node_position[k][d] / spacing[k];
+            }
+          for (unsigned int d = 0; d < dim; ++d)
+            z.local_element(dim * k + d) =
+              free[k] ? ((parity + d) % 2 == 0 ? 1.0 : -1.0) *
+                          (1.0 + 0.1 * std::sin(phase + d))
+                      : 0.0;
+          h_min = std::min(h_min, spacing[k]);
+        }
+      h_min = Utilities::MPI::min(h_min, communicator);
+      DistVector u;
+      matrix_free.initialize_dof_vector(u);
+      apply(u, f0, 0.0, true, numbers::invalid_unsigned_int);
+      double lambda = 0;
+      for (unsigned int it = 0; it < 40; ++it)
+        {
+          const double epsilon = 1e-7 * h_min / z.linfty_norm();
+          u.equ(epsilon, z);
+          apply(u, f1, 0.0, true, numbers::invalid_unsigned_int);
+          double zKz = 0, zMz = 0;
+          for (unsigned int k = 0; k < n; ++k)
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                const unsigned int i = dim * k + d;
+                const double       Kz =
+                  -(f1.local_element(i) - f0.local_element(i)) / epsilon;
+                zKz += z.local_element(i) * Kz;
+                zMz += node_mass[k] * z.local_element(i) * z.local_element(i);
+                z.local_element(i) = free[k] ? Kz / node_mass[k] : 0.0;
+              }
+          zKz = Utilities::MPI::sum(zKz, communicator);
+          zMz = Utilities::MPI::sum(zMz, communicator);
+          if (zMz > 0)
+            lambda = std::max(lambda, zKz / zMz);
+          const double norm = z.linfty_norm();
+          if (!(norm > 0))
+            break;
+          z /= norm;
+        }
+      if (mode)
+        {
+          mode->assign(n, 0.0);
+          for (unsigned int k = 0; k < n; ++k)
+            for (unsigned int d = 0; d < dim; ++d)
+              (*mode)[k] =
+                std::max((*mode)[k], std::abs(z.local_element(dim * k + d)));
+        }
+      return lambda;
+    }
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::Implementation::cap_levels(const std::vector<double> &mode,
+                                               const unsigned int         level)
+    {
+      double largest = 0;
+      for (const double m : mode)
+        largest = std::max(largest, m);
+      largest = Utilities::MPI::max(largest, communicator);
+      IndexSet relevant;
+      DoFTools::extract_locally_relevant_dofs(dof_handler, relevant);
+      DistVector flag(dof_handler.locally_owned_dofs(), relevant, communicator);
+      for (unsigned int k = 0; k < n_owned_nodes; ++k)
+        if (mode[k] >= 0.25 * largest)
+          flag(first_owned + types::global_dof_index(dim) * k) = 1;
+      flag.update_ghost_values();
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned() || cell->is_ghost())
+          for (const unsigned int v : cell->vertex_indices())
+            if (flag(cell->vertex_dof_index(v, 0)) > 0)
+              {
+                unsigned int &cap = level_cap[cell->active_cell_index()];
+                cap               = std::min(cap, level);
+              }
+    }
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::Implementation::setup_level_runs()
+    {
+      const unsigned int n_batches = matrix_free.n_cell_batches();
+      batch_level.assign(n_batches, 0);
+      if (max_level > 0)
+        for (unsigned int b = 0; b < n_batches; ++b)
+          {
+            batch_level[b] = matrix_free.get_cell_category(b);
+            for (unsigned int l = 0;
+                 l < matrix_free.n_active_entries_per_cell_batch(b);
+                 ++l)
+              AssertThrow(cell_level[matrix_free.get_cell_iterator(b, l)
+                                       ->active_cell_index()] == batch_level[b],
+                          ExcMessage(
+                            "FE::Subdomain: a cell batch mixes subcycling "
+                            "levels"));
+          }
+      level_runs.assign(top_level + 1, {});
+      for (unsigned int E = 0; E <= top_level; ++E)
+        for (unsigned int b = 0; b < n_batches; ++b)
+          if (batch_level[b] <= E)
+            {
+              auto &runs = level_runs[E];
+              if (!runs.empty() && runs.back()[1] == b &&
+                  runs.back()[2] == batch_level[b])
+                ++runs.back()[1];
+              else
+                runs.push_back({{b, b + 1, batch_level[b]}});
+            }
+      level_stored.assign(top_level + 1, 0.0);
     }
 
 
@@ -904,10 +1243,11 @@ namespace Spall
 
     template <int dim>
     void
-    Subdomain<dim>::Implementation::apply(const DistVector &src,
-                                          DistVector       &dst,
-                                          const double      dt,
-                                          const bool        probe)
+    Subdomain<dim>::Implementation::apply(const DistVector  &src,
+                                          DistVector        &dst,
+                                          const double       dt,
+                                          const bool         probe,
+                                          const unsigned int level)
     {
       dt_now    = dt;
       probe_now = probe;
@@ -919,78 +1259,92 @@ namespace Spall
         axisym ? (EvaluationFlags::gradients | EvaluationFlags::values)
                        : EvaluationFlags::gradients;
 
+      auto cells = [&](const MatrixFree<dim, double>               &mf,
+                       DistVector                                  &out,
+                       const DistVector                            &in,
+                       const std::pair<unsigned int, unsigned int> &range,
+                       const double                                 dt) {
+        FEEvaluation<dim, 1, 2, dim, double> phi(mf);
+        constexpr unsigned int               max_points = 8 * 16;
+        Material::Tensor2                    Fc[max_points], Pc[max_points];
+        std::vector<double> scratch(probe ? max_points * n_state : 0);
+        for (unsigned int b = range.first; b < range.second; ++b)
+          {
+            phi.reinit(b);
+            phi.gather_evaluate(in, flags);
+            const unsigned int n_filled = mf.n_active_entries_per_cell_batch(b);
+            const std::size_t  p0       = std::size_t(b) * n_q * L;
+            for (unsigned int q = 0; q < n_q; ++q)
+              {
+                const auto         grad = phi.get_gradient(q);
+                Tensor<1, dim, VA> value;
+                if (axisym)
+                  value = phi.get_value(q);
+                for (unsigned int l = 0; l < L; ++l)
+                  {
+                    Material::Tensor2 &Fq = Fc[q * L + l];
+                    Fq                    = unit_symmetric_tensor<3>();
+                    if (l >= n_filled)
+                      continue;
+                    for (unsigned int a = 0; a < dim; ++a)
+                      for (unsigned int c = 0; c < dim; ++c)
+                        Fq[a][c] += grad[a][c][l];
+                    if (axisym)
+                      Fq[2][2] =
+                        1.0 + value[0][l] / phi.quadrature_point(q)[0][l];
+                  }
+              }
+            if (!update_points(Fc, Pc, p0, n_q * L, dt, probe, scratch))
+              continue;
+            for (unsigned int q = 0; q < n_q; ++q)
+              {
+                Tensor<1, dim, Tensor<1, dim, VA>> flux;
+                Tensor<1, dim, VA>                 hoop;
+                for (unsigned int l = 0; l < n_filled; ++l)
+                  {
+                    const std::size_t p  = p0 + q * L + l;
+                    const double      w  = weighted ? point_weight[p] : 1.0;
+                    const auto       &Pq = Pc[q * L + l];
+                    for (unsigned int a = 0; a < dim; ++a)
+                      for (unsigned int c = 0; c < dim; ++c)
+                        flux[a][c][l] = -w * Pq[a][c];
+                    if (axisym)
+                      hoop[0][l] =
+                        -w * Pq[2][2] / phi.quadrature_point(q)[0][l];
+                  }
+                phi.submit_gradient(flux, q);
+                if (axisym)
+                  phi.submit_value(hoop, q);
+              }
+            phi.integrate_scatter(flags, out);
+            if (!probe)
+              {
+                std::copy(Fc, Fc + n_q * L, F.begin() + p0);
+                std::copy(Pc, Pc + n_q * L, P.begin() + p0);
+              }
+          }
+      };
       auto cell_operation =
         [&](const MatrixFree<dim, double>               &mf,
             DistVector                                  &out,
             const DistVector                            &in,
             const std::pair<unsigned int, unsigned int> &range) {
-          FEEvaluation<dim, 1, 2, dim, double> phi(mf);
-          constexpr unsigned int               max_points = 8 * 16;
-          Material::Tensor2                    Fc[max_points], Pc[max_points];
-          std::vector<double> scratch(probe ? max_points * n_state : 0);
-          for (unsigned int b = range.first; b < range.second; ++b)
-            {
-              phi.reinit(b);
-              phi.gather_evaluate(in, flags);
-              const unsigned int n_filled =
-                mf.n_active_entries_per_cell_batch(b);
-              const std::size_t p0 = std::size_t(b) * n_q * L;
-              for (unsigned int q = 0; q < n_q; ++q)
-                {
-                  const auto         grad = phi.get_gradient(q);
-                  Tensor<1, dim, VA> value;
-                  if (axisym)
-                    value = phi.get_value(q);
-                  for (unsigned int l = 0; l < L; ++l)
-                    {
-                      Material::Tensor2 &Fq = Fc[q * L + l];
-                      Fq                    = unit_symmetric_tensor<3>();
-                      if (l >= n_filled)
-                        continue;
-                      for (unsigned int a = 0; a < dim; ++a)
-                        for (unsigned int c = 0; c < dim; ++c)
-                          Fq[a][c] += grad[a][c][l];
-                      if (axisym)
-                        Fq[2][2] =
-                          1.0 + value[0][l] / phi.quadrature_point(q)[0][l];
-                    }
-                }
-              if (!update_points(Fc, Pc, p0, n_q * L, dt, probe, scratch))
-                continue;
-              for (unsigned int q = 0; q < n_q; ++q)
-                {
-                  Tensor<1, dim, Tensor<1, dim, VA>> flux;
-                  Tensor<1, dim, VA>                 hoop;
-                  for (unsigned int l = 0; l < n_filled; ++l)
-                    {
-                      const std::size_t p  = p0 + q * L + l;
-                      const double      w  = weighted ? point_weight[p] : 1.0;
-                      const auto       &Pq = Pc[q * L + l];
-                      for (unsigned int a = 0; a < dim; ++a)
-                        for (unsigned int c = 0; c < dim; ++c)
-                          flux[a][c][l] = -w * Pq[a][c];
-                      if (axisym)
-                        hoop[0][l] =
-                          -w * Pq[2][2] / phi.quadrature_point(q)[0][l];
-                    }
-                  phi.submit_gradient(flux, q);
-                  if (axisym)
-                    phi.submit_value(hoop, q);
-                }
-              phi.integrate_scatter(flags, out);
-              if (!probe)
-                {
-                  std::copy(Fc, Fc + n_q * L, F.begin() + p0);
-                  std::copy(Pc, Pc + n_q * L, P.begin() + p0);
-                }
-            }
+          cells(mf, out, in, range, dt);
         };
-      const unsigned int n_batches = matrix_free.n_cell_batches();
+      // The batches of the levels that advance now (all without
+      // subcycling), in runs of one level each.
+      const unsigned int E         = std::min(level, top_level);
+      const auto        &runs      = level_runs[E];
+      unsigned int       n_batches = 0;
+      for (const auto &run : runs)
+        n_batches += run[1] - run[0];
+      const unsigned int n_levels = top_level + 1;
       const unsigned int n_blocks =
-        std::max(reduced() ? 1u : 0u, std::min(force_blocks, n_batches));
+        std::max(reduced() || max_level > 0 ? 1u : 0u,
+                 std::min(force_blocks, n_batches));
       if (reduced())
-        block_hourglass.assign(n_blocks, {{0.0, 0.0}});
-      if (n_blocks <= 1 && !reduced())
+        block_hourglass.assign(std::size_t(n_blocks) * n_levels, {{0.0, 0.0}});
+      if (n_blocks <= 1 && !reduced() && max_level == 0)
         matrix_free.template cell_loop<DistVector, DistVector>(cell_operation,
                                                                dst,
                                                                src,
@@ -1015,20 +1369,36 @@ namespace Spall
                     out.locally_owned_size() +
                     out.get_partitioner()->n_ghost_indices();
                   std::fill(out.begin(), out.begin() + n_local, 0.0);
+                  // Block k: positions [first, last) of the runs' batches
+                  // one after the other; a level's cells over 2^level dt.
                   const unsigned int first =
                     (std::uint64_t(n_batches) * k) / n_blocks;
                   const unsigned int last =
                     (std::uint64_t(n_batches) * (k + 1)) / n_blocks;
-                  if (reduced())
-                    reduced_cells(out,
-                                  src,
-                                  {first, last},
-                                  dt,
-                                  probe,
-                                  block_hourglass[k][0],
-                                  block_hourglass[k][1]);
-                  else
-                    cell_operation(matrix_free, out, src, {first, last});
+                  unsigned int offset = 0;
+                  for (const auto &run : runs)
+                    {
+                      const unsigned int length = run[1] - run[0];
+                      const unsigned int lo     = std::max(first, offset);
+                      const unsigned int hi = std::min(last, offset + length);
+                      if (lo < hi)
+                        {
+                          const std::pair<unsigned int, unsigned int> range(
+                            run[0] + lo - offset, run[0] + hi - offset);
+                          const double dt_run = std::ldexp(dt, run[2]);
+                          if (reduced())
+                            {
+                              auto &e =
+                                block_hourglass[std::size_t(k) * n_levels +
+                                                run[2]];
+                              reduced_cells(
+                                out, src, range, dt_run, probe, e[0], e[1]);
+                            }
+                          else
+                            cells(matrix_free, out, src, range, dt_run);
+                        }
+                      offset += length;
+                    }
                 }
             });
           const unsigned int n_local =
@@ -1046,13 +1416,20 @@ namespace Spall
         }
       if (reduced() && !probe)
         {
-          // In block order, so the energies do not depend on the threads.
+          // In block order, so the energies do not depend on the threads;
+          // the levels that did not advance keep their stored energy.
+          for (unsigned int l = 0; l <= E; ++l)
+            level_stored[l] = 0;
+          for (unsigned int k = 0; k < n_blocks; ++k)
+            for (unsigned int l = 0; l <= E; ++l)
+              {
+                const auto &e = block_hourglass[std::size_t(k) * n_levels + l];
+                level_stored[l] += e[0];
+                hourglass_dissipated += e[1];
+              }
           hourglass_stored = 0;
-          for (const auto &e : block_hourglass)
-            {
-              hourglass_stored += e[0];
-              hourglass_dissipated += e[1];
-            }
+          for (const double e : level_stored)
+            hourglass_stored += e;
         }
       const std::string message =
         Utilities::MPI::max(failure.empty() ? 0 : 1, communicator) > 0
@@ -1127,7 +1504,51 @@ namespace Spall
     Subdomain<dim>::setup(const Triangulation<dim, dim> &mesh,
                           const WeightFunction          &weight)
     {
-      impl->setup(mesh, weight);
+      Implementation &d = *impl;
+      d.level_margin    = 1.05;
+      d.level_offset    = 0;
+      d.level_cap.assign(mesh.n_active_cells(), d.max_level);
+      d.setup(mesh, weight);
+      // Subcycling: the nodes of level l advance by 2^l times a step that
+      // is at most the stable step of all nodes; so their own stable step
+      // (the finer nodes held) must be at least 2^l times that (with the
+      // 0.8 of power iterations approaching from below). The cells'
+      // estimates miss it at some shapes; the mode that breaks it is
+      // local, so the cells under it go down a level and the levels are
+      // made again (up to 12 times; then from a wider margin).
+      if (d.max_level == 0)
+        return;
+      // A far field coarser than the particles: the global step is theirs,
+      // and the far field's finest cells can take 2^j of it.
+      const double lambda_fe = d.largest_eigenvalue(0);
+      const double lambda_0  = std::max(lambda_fe, d.reference_eigenvalue);
+      unsigned int j         = 0;
+      while (j < d.max_level &&
+             std::ldexp(lambda_fe, 2 * (j + 1)) <= 0.95 * lambda_0)
+        ++j;
+      if (j > 0)
+        {
+          d.level_offset = j;
+          d.setup(mesh, weight);
+        }
+      for (unsigned int attempt = 0; d.top_level > 0; ++attempt)
+        {
+          std::vector<double> mode;
+          unsigned int        failing = 0;
+          for (unsigned int l = 1; l <= d.top_level && failing == 0; ++l)
+            if (d.largest_eigenvalue(l, &mode) * std::ldexp(1.0, 2 * l) >
+                0.8 * lambda_0)
+              failing = l;
+          if (failing == 0)
+            break;
+          if (attempt < 12)
+            d.cap_levels(mode, failing - 1);
+          else if (attempt < 24)
+            d.level_margin *= 1.2;
+          else
+            d.max_level = 0;
+          d.setup(mesh, weight);
+        }
     }
 
 
@@ -1200,7 +1621,8 @@ namespace Spall
     Subdomain<dim>::compute_forces(const Tensor<1, dim> *u,
                                    const double          dt,
                                    Tensor<1, dim>       *force,
-                                   const bool            probe)
+                                   const bool            probe,
+                                   const unsigned int    level)
     {
       const std::size_t n_bytes =
         sizeof(double) * std::size_t(dim) * impl->n_owned_nodes;
@@ -1208,9 +1630,68 @@ namespace Spall
                     "nodal vectors are viewed as dof vectors");
       if (n_bytes > 0)
         std::memcpy(impl->src.begin(), u, n_bytes);
-      impl->apply(impl->src, impl->dst, dt, probe);
-      if (n_bytes > 0)
-        std::memcpy(force, impl->dst.begin(), n_bytes);
+      impl->apply(impl->src, impl->dst, dt, probe, level);
+      if (level >= impl->top_level)
+        {
+          if (n_bytes > 0)
+            std::memcpy(force, impl->dst.begin(), n_bytes);
+        }
+      else
+        // The nodes that advance now; the others' forces are partial sums.
+        for (unsigned int k = 0; k < impl->n_owned_nodes; ++k)
+          if (impl->node_level[k] <= level)
+            for (unsigned int d = 0; d < dim; ++d)
+              force[k][d] = impl->dst.local_element(dim * k + d);
+    }
+
+
+
+    template <int dim>
+    void
+    Subdomain<dim>::set_subcycling(
+      const unsigned int                              max_level,
+      std::function<bool(const Point<dim> &, double)> on_global_step,
+      const double                                    reference_eigenvalue)
+    {
+      impl->max_level            = max_level;
+      impl->on_global_step       = std::move(on_global_step);
+      impl->reference_eigenvalue = reference_eigenvalue;
+    }
+
+
+
+    template <int dim>
+    const std::vector<unsigned char> &
+    Subdomain<dim>::node_levels() const
+    {
+      return impl->node_level;
+    }
+
+
+
+    template <int dim>
+    unsigned int
+    Subdomain<dim>::top_level() const
+    {
+      return impl->top_level;
+    }
+
+
+
+    template <int dim>
+    std::vector<std::size_t>
+    Subdomain<dim>::cells_per_level() const
+    {
+      const Implementation &d = *impl;
+      std::vector<double>   count(d.top_level + 1, 0);
+      for (unsigned int b = 0; b < d.batch_level.size(); ++b)
+        count[d.batch_level[b]] +=
+          d.matrix_free.n_active_entries_per_cell_batch(b);
+      std::vector<double> total(count.size());
+      Utilities::MPI::sum(ArrayView<const double>(count.data(), count.size()),
+                          d.communicator,
+                          ArrayView<double>(total.data(), total.size()));
+      return std::vector<std::size_t>(total.begin(), total.end());
     }
 
 
@@ -1803,6 +2284,7 @@ namespace Spall
           archive.expect(static_cast<int>(d.parameters.hourglass),
                          "another FE/Hourglass control");
           archive(d.hourglass_q, d.hourglass_stored, d.hourglass_dissipated);
+          archive(d.level_stored);
         }
       if (archive.loading() &&
           (d.F.size() != d.P.size() ||

@@ -203,6 +203,8 @@ namespace Spall
     for (unsigned int i = 0; i < n; ++i)
       for (unsigned int d = 0; d < dim; ++d)
         velocity[i][d] = conditions->initial_velocity(positions[i], d);
+    if (top_level() > 0)
+      check_subcycling();
     if (contact)
       velocity[contact->node()] = contact->projectile().initial_velocity();
 
@@ -456,6 +458,31 @@ namespace Spall
                                            parameters.fe);
     if (in_zone)
       fe_domain->set_zone(in_zone);
+    if (parameters.subcycling_levels > 0)
+      {
+        // The FE cells a projectile can reach stay on the global step:
+        // those within a diameter of its flight line (plus their own
+        // diameter, for their vertices). compute_forces() stops the run if
+        // it touches a vertex elsewhere.
+        std::function<bool(const dealii::Point<dim> &, double)> reach;
+        if (parameters.contact)
+          {
+            const Contact::Projectile<dim> projectile(parameters.projectile);
+            const dealii::Point<dim>       tip = projectile.initial_tip();
+            const dealii::Tensor<1, dim>   e =
+              projectile.initial_velocity() /
+              projectile.initial_velocity().norm();
+            const double d = projectile.shape().diameter();
+            reach = [tip, e, d](const dealii::Point<dim> &x, const double h) {
+              const dealii::Tensor<1, dim> r = x - tip;
+              return (r - (r * e) * e).norm() <= d + h;
+            };
+          }
+        fe_domain->set_subcycling(parameters.subcycling_levels,
+                                  reach,
+                                  particle_domain ? particle_eigenvalue()
+                                                  : 0.0);
+      }
     if (conversion)
       {
         const Coupling::Conversion<dim> *c = conversion.get();
@@ -847,11 +874,15 @@ namespace Spall
 
   template <int dim>
   double
-  Model<dim>::compute_forces(const double dt, Vector &force, const bool probe)
+  Model<dim>::compute_forces(const double       dt,
+                             Vector            &force,
+                             const bool         probe,
+                             const unsigned int level)
   {
     force.resize(n_nodes());
     if (fe_domain)
-      fe_domain->compute_forces(displacement.data(), dt, force.data(), probe);
+      fe_domain->compute_forces(
+        displacement.data(), dt, force.data(), probe, level);
     double stabilization = 0;
     if (particle_domain)
       stabilization = particle_domain->compute_forces(
@@ -865,8 +896,128 @@ namespace Spall
       {
         force[contact->node()] = dealii::Tensor<1, dim>();
         contact->add_forces(displacement, velocity, dt, force, probe);
+        if (!node_level.empty() && !probe)
+          for (const index_type i : contact->touched_nodes())
+            if (i < n_fe_nodes && node_level[i] > 0)
+              {
+                std::ostringstream message;
+                message << "the projectile touched the FE vertex at "
+                        << point_string(positions[i])
+                        << ", which is on subcycling level "
+                        << int(node_level[i]) << " (it advances every "
+                        << (1u << node_level[i])
+                        << " steps): only the FE cells within a diameter of "
+                           "the flight line stay on every step; it has left "
+                           "its line (obliquity, ricochet). Set "
+                           "Time/Subcycling = false, or make the EFG zone "
+                           "wider";
+                throw std::runtime_error(message.str());
+              }
       }
     return stabilization;
+  }
+
+
+
+  template <int dim>
+  void
+  Model<dim>::check_subcycling()
+  {
+    node_level.assign(n_nodes(), 0);
+    const auto &fe_level = fe_domain->node_levels();
+    std::copy(fe_level.begin(), fe_level.end(), node_level.begin());
+    // A coupling row moves its nodes together at every step: its FE
+    // nodes (those of the overlap band) are on the global step.
+    for (unsigned int r = 0; r < velocity_constraints.n_constraints(); ++r)
+      {
+        const auto &row = velocity_constraints.row(r);
+        if (row.node.size() < 2)
+          continue;
+        for (const index_type i : row.node)
+          if (i < n_fe_nodes && node_level[i] > 0)
+            {
+              std::ostringstream message;
+              message << "the FE node at " << point_string(positions[i])
+                      << " is on subcycling level " << int(node_level[i])
+                      << " (it advances every " << (1u << node_level[i])
+                      << " steps) and in a constraint that ties it to other "
+                         "nodes at every step; only the overlap band's "
+                         "nodes can be tied";
+              throw InputError("Time/Subcycling", message.str());
+            }
+      }
+  }
+
+
+
+  template <int dim>
+  double
+  Model<dim>::particle_eigenvalue()
+  {
+    // Power iteration on the particles alone (free where the far field
+    // will be), from a checkerboard on their lattice.
+    const auto        &cloud = particle_domain->particles();
+    const auto        &m     = particle_domain->mass();
+    const unsigned int n     = particle_domain->n_particles();
+    Vector             z(n), u(n), f0(n), f1(n);
+    double             h_min = std::numeric_limits<double>::max();
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        long   parity = 0;
+        double phase  = 1.0;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            const double s = cloud.position[i][d] / cloud.spacing[i];
+            parity += std::lround(std::floor(s));
+            phase += (7.1 + 3.3 * d) * s;
+          }
+        for (unsigned int d = 0; d < dim; ++d)
+          z[i][d] = ((parity + d) % 2 == 0 ? 1.0 : -1.0) *
+                    (1.0 + 0.1 * std::sin(phase + d));
+        h_min = std::min(h_min, cloud.spacing[i]);
+      }
+    particle_domain->compute_forces(u.data(), 0.0, f0.data(), true);
+    double lambda = 0;
+    for (unsigned int it = 0; it < 40; ++it)
+      {
+        double zmax = 0;
+        for (const auto &zi : z)
+          zmax = std::max(zmax, zi.norm());
+        if (!(zmax > 0))
+          break;
+        const double epsilon = 1e-7 * h_min / zmax;
+        for (unsigned int i = 0; i < n; ++i)
+          u[i] = epsilon * z[i];
+        particle_domain->compute_forces(u.data(), 0.0, f1.data(), true);
+        double zKz = 0, zMz = 0;
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            const dealii::Tensor<1, dim> Kz = -(f1[i] - f0[i]) / epsilon;
+            zKz += z[i] * Kz;
+            zMz += m[i] * z[i].norm_square();
+            z[i] = Kz / m[i];
+          }
+        if (zMz > 0)
+          lambda = std::max(lambda, zKz / zMz);
+        double norm = 0;
+        for (const auto &zi : z)
+          norm = std::max(norm, zi.norm());
+        if (!(norm > 0))
+          break;
+        for (auto &zi : z)
+          zi /= norm;
+      }
+    return lambda;
+  }
+
+
+
+  template <int dim>
+  std::vector<std::size_t>
+  Model<dim>::cells_per_level() const
+  {
+    return fe_domain ? fe_domain->cells_per_level()
+                     : std::vector<std::size_t>();
   }
 
 
@@ -1019,7 +1170,8 @@ namespace Spall
 
   template <int dim>
   double
-  Model<dim>::max_eigenvalue_estimate(const unsigned int iterations)
+  Model<dim>::max_eigenvalue_estimate(const unsigned int iterations,
+                                      const unsigned int min_level)
   {
     using dealii::Utilities::MPI::max;
     using dealii::Utilities::MPI::min;
@@ -1047,6 +1199,10 @@ namespace Spall
         for (unsigned int d = 0; d < dim; ++d)
           z[i][d] = ((parity + d) % 2 == 0 ? 1.0 : -1.0) *
                     (1.0 + 0.1 * std::sin(phase + d));
+        // Subcycling: the nodes of levels min_level and up, the others
+        // held (fixed) as they are while those advance.
+        if (min_level > 0 && node_level[i] < min_level)
+          z[i] = dealii::Tensor<1, dim>();
         h_min = std::min(h_min, spacing[i]);
       }
     h_min = min(h_min, communicator);
@@ -1071,7 +1227,9 @@ namespace Spall
             const dealii::Tensor<1, dim> Kz = -(f1[i] - f0[i]) / epsilon;
             zKz += z[i] * Kz;
             zMz += lumped_mass[i] * z[i].norm_square();
-            z[i] = Kz / lumped_mass[i];
+            z[i] = min_level > 0 && node_level[i] < min_level
+                     ? dealii::Tensor<1, dim>()
+                     : Kz / lumped_mass[i];
             norm = std::max(norm, z[i].norm());
           }
         zKz  = sum(zKz, communicator);
@@ -1218,6 +1376,14 @@ namespace Spall
         << n_coupling_constraints << " coupling constraints";
     s << "; volume " << total_volume() << " m^3, "
       << velocity_constraints.n_constraints() << " velocity constraints";
+    if (parameters.subcycling_levels > 0)
+      {
+        const std::vector<std::size_t> count = cells_per_level();
+        s << "; subcycling: FE cells advancing every";
+        for (unsigned int l = 0; l < count.size(); ++l)
+          s << (l == 0 ? " " : ", ") << (1u << l) << (l == 0 ? " step: " : ": ")
+            << count[l];
+      }
     return s.str();
   }
 

@@ -348,6 +348,18 @@ namespace Spall
                 static_cast<unsigned long long>(
                   model->fe() ? dim * model->fe()->n_global_nodes() : 0));
     summary.set("n_band_cells", model->n_band_cells());
+    if (time_parameters.subcycling_levels > 0)
+      {
+        // The FE cells by the number of steps between their evaluations
+        // (1, 2, 4, ...), and whether the loop cycled (until the last
+        // cycle that fitted before the end).
+        Output::JsonObject             record;
+        const std::vector<std::size_t> count = model->cells_per_level();
+        record.set("cells_per_level",
+                   std::vector<double>(count.begin(), count.end()));
+        record.set("top_level", model->top_level());
+        summary.set("subcycling", record);
+      }
     summary.set("n_constraints",
                 static_cast<unsigned int>(dealii::Utilities::MPI::sum(
                   model->constraints().n_constraints(), communicator)));

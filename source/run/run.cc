@@ -58,6 +58,7 @@ namespace Spall
         : std::filesystem::path(scene.name()).parent_path().string();
     model_parameters.parse_parameters(
       prm, dim, scene.discretization(), scene_directory, effects);
+    model_parameters.subcycling_levels = time_parameters.subcycling_levels;
     prm.enter_subsection("Material");
     material_name = prm.get("Model name");
     prm.leave_subsection();
@@ -211,6 +212,15 @@ namespace Spall
         << " s (stable " << integrator->stable_time_step << " s), "
         << time_parameters.n_steps(dt) << " steps to "
         << time_parameters.end_time << " s\n";
+    const auto &level_steps = integrator->subcycling_stable_steps;
+    if (!level_steps.empty())
+      {
+        out << "  subcycling: stable step of the FE nodes of level";
+        for (unsigned int l = 0; l < level_steps.size(); ++l)
+          out << (l == 0 ? " " : ", ") << l + 1 << ": " << level_steps[l]
+              << " s (" << level_steps[l] / dt << " dt)";
+        out << "\n";
+      }
     Constraints::LoadDuration load =
       model->boundary_conditions().load_duration(time_parameters.end_time, dt);
     // A prescribed velocity is sampled at each rank's own boundary points:

@@ -10,8 +10,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace Spall
@@ -74,6 +74,40 @@ namespace Spall
         }
       else
         time.dt = parameters.safety_factor * stable_time_step;
+
+      // Subcycling: the nodes of level l advance by 2^l dt, the finer ones
+      // held; that step must be stable for them too (the levels come from
+      // a per-cell estimate). Else the global step shrinks until it is.
+      subcycling_stable_steps.clear();
+      for (unsigned int l = 1; l <= model.top_level(); ++l)
+        {
+          double lambda_l = 0;
+          {
+            dealii::TimerOutput::Scope scope(timer, "stable time step");
+            lambda_l =
+              model.max_eigenvalue_estimate(parameters.eigenvalue_iterations,
+                                            l);
+          }
+          const double stable_l = lambda_l > 0
+                                    ? 2 / std::sqrt(lambda_l)
+                                    : std::numeric_limits<double>::infinity();
+          subcycling_stable_steps.push_back(stable_l);
+          if (std::ldexp(time.dt, l) <= parameters.safety_factor * stable_l)
+            continue;
+          if (parameters.fixed_time_step > 0)
+            {
+              std::ostringstream message;
+              message << "with Time/Subcycling, the FE nodes of level " << l
+                      << " advance by " << (1u << l)
+                      << " times the fixed step, " << std::ldexp(time.dt, l)
+                      << " s, above their stable step " << stable_l
+                      << " s times the safety factor; use a step of at most "
+                      << parameters.safety_factor * stable_l / (1u << l)
+                      << " s, or set Time/Subcycling = false";
+              throw InputError("Time/Time step", message.str());
+            }
+          time.dt = parameters.safety_factor * stable_l / (1u << l);
+        }
     }
 
 
@@ -105,6 +139,13 @@ namespace Spall
       f_int.resize(n);
       a.resize(n);
       dv.resize(n);
+      top   = model.top_level();
+      level = model.node_levels();
+      AssertThrow(top == 0 || level.size() == n, dealii::ExcInternalError());
+      cycling = top > 0;
+      level_step_to.assign(top + 1, 0.0);
+      level_weight.assign(top + 1, 1.0);
+      advancing_now = advancing_next = top;
       {
         dealii::TimerOutput::Scope scope(timer, "internal forces");
         energy.stabilization = model.compute_forces(time.dt, f_int);
@@ -145,8 +186,13 @@ namespace Spall
       // The stable step scales with the inverse of the largest wave speed:
       // every 10 steps (an impact stiffens the
       // crushed material within tens of steps) it is checked against the one at
-      // the start and the step shrinks (never grows) with it.
-      if (time.step > 0 && time.step % 10 == 0 &&
+      // the start and the step shrinks (never grows) with it. While the
+      // loop cycles, the step changes at the start of a cycle only (the
+      // first multiple of the cycle from 10 steps on).
+      const unsigned int cycle = 1u << top;
+      const unsigned int check_every =
+        cycling ? cycle * ((10 + cycle - 1) / cycle) : 10;
+      if (time.step > 0 && time.step % check_every == 0 &&
           parameters.fixed_time_step == 0)
         {
           dealii::Point<dim> where;
@@ -175,6 +221,45 @@ namespace Spall
       step_to        = final_level ? 0.5 * time.h_prev : h_avg;
       d1             = 1 - 0.5 * c * step_to;
       d2             = 1 / (1 + 0.5 * c * step_to);
+      if (top == 0)
+        return;
+      // Subcycling: at the start of a cycle, the loop goes on cycling if
+      // the whole cycle fits before the end at this step (so no step of it
+      // is shortened); otherwise every node takes every step from here.
+      const bool cycled = cycling;
+      const bool start  = time.step % cycle == 0;
+      if (cycling && start &&
+          !(time.t + cycle * time.dt < time.end_time * (1 - 1e-12) &&
+            std::uint64_t(time.step) + cycle <= time.max_steps))
+        cycling = false;
+      advancing_now = cycled && !start ? advancing_at(time.step) : top;
+      for (unsigned int l = 0; l <= top; ++l)
+        {
+          level_step_to[l] = 0;
+          level_weight[l]  = 1;
+          if (l > advancing_now)
+            continue;
+          // The interval that ends at t^n and the one that starts there.
+          const double before = (cycled ? 1u << l : 1u) * time.h_prev;
+          const double after  = (cycling ? 1u << l : 1u) * h;
+          level_step_to[l] =
+            final_level ? 0.5 * before : 0.5 * (before + after);
+          if (level_step_to[l] > 0)
+            level_weight[l] = 0.5 * before / level_step_to[l];
+        }
+    }
+
+
+
+    template <int dim>
+    unsigned int
+    CentralDifference<dim>::advancing_at(const unsigned int n) const
+    {
+      // The levels l with 2^l dividing n.
+      unsigned int l = 0;
+      while (l < top && n % (2u << l) == 0)
+        ++l;
+      return l;
     }
 
 
@@ -185,6 +270,19 @@ namespace Spall
     {
       dealii::TimerOutput::Scope scope(timer, "time integration");
       auto                      &v = model.velocity;
+      if (top > 0)
+        {
+          // Subcycling (no damping): the nodes that advance now, each with
+          // its level's step.
+          tbb::parallel_for(tbb::blocked_range<unsigned int>(0,
+                                                             model.n_nodes(),
+                                                             4096),
+                            [&](const tbb::blocked_range<unsigned int> &r) {
+                              for (unsigned int i = r.begin(); i < r.end(); ++i)
+                                v[i] += level_step_to[level[i]] * a[i];
+                            });
+          return;
+        }
       tbb::parallel_for(tbb::blocked_range<unsigned int>(0,
                                                          model.n_nodes(),
                                                          4096),
@@ -244,8 +342,14 @@ namespace Spall
     CentralDifference<dim>::compute_forces()
     {
       dealii::TimerOutput::Scope scope(timer, "internal forces");
-      energy.stabilization = model.compute_forces(h, f_int);
-      energy.hourglass     = model.hourglass_energy();
+      // Subcycling: the levels that advance at t^{n+1}, in the mode of the
+      // step just taken (a cycle's start has them all).
+      advancing_next = top;
+      if (top > 0 && cycling && time.step % (1u << top) != 0)
+        advancing_next = advancing_at(time.step);
+      energy.stabilization =
+        model.compute_forces(h, f_int, false, advancing_next);
+      energy.hourglass = model.hourglass_energy();
     }
 
 
@@ -254,6 +358,11 @@ namespace Spall
     void
     CentralDifference<dim>::complete_step()
     {
+      if (top > 0)
+        {
+          complete_subcycled_step();
+          return;
+        }
       external_force(time.t);
       dealii::TimerOutput::Scope scope(timer, "time integration");
       const unsigned int         n            = model.n_nodes();
@@ -283,6 +392,61 @@ namespace Spall
 
     template <int dim>
     void
+    CentralDifference<dim>::complete_subcycled_step()
+    {
+      // The level's provisional second halves (complete_energies()) give
+      // way to the real ones.
+      energy.internal_work += subcycling_work_int;
+      energy.external_work -= subcycling_work_ext;
+      subcycling_work_int = subcycling_work_ext = 0;
+      // The nodes that advance at t^{n+1} take its forces; the others
+      // hold theirs (and the external forces they had) until they do.
+      if (has_external)
+        {
+          f_ext.swap(f_ext_new);
+          external_force(time.t);
+          f_ext.swap(f_ext_new);
+        }
+      dealii::TimerOutput::Scope scope(timer, "time integration");
+      const unsigned int         n            = model.n_nodes();
+      const auto                &m            = model.mass();
+      const auto                &v            = model.velocity;
+      const MPI_Comm             communicator = model.get_communicator();
+      const unsigned int         E            = advancing_next;
+      // The second half of the work over the interval each advancing node
+      // has just completed, 2^level h (h once the loop stops cycling).
+      auto interval = [&](const unsigned int i) {
+        return cycling ? std::ldexp(h, level[i]) : h;
+      };
+      work_int += deterministic_sum(
+        n,
+        [&](const unsigned int i) {
+          if (level[i] > E)
+            return 0.0;
+          if (has_external)
+            f_ext[i] = f_ext_new[i];
+          a[i] = f_int[i];
+          if (has_external)
+            a[i] += f_ext[i];
+          a[i] /= m[i];
+          return interval(i) * v[i] * f_int[i];
+        },
+        communicator);
+      if (has_external)
+        work_ext += deterministic_sum(
+          n,
+          [&](const unsigned int i) {
+            return level[i] > E ? 0.0 : interval(i) * v[i] * f_ext[i];
+          },
+          communicator);
+      energy.internal_work -= 0.5 * work_int;
+      energy.external_work += 0.5 * work_ext;
+    }
+
+
+
+    template <int dim>
+    void
     CentralDifference<dim>::checkpoint(Checkpoint::Archive &archive)
     {
       archive.section("time integrator");
@@ -292,6 +456,8 @@ namespace Spall
       archive(finite_energy, f_int, f_ext, a, dv, constrained);
       archive(pending_reaction_work, pending_damping_work, later, work_int);
       archive(work_ext, stable_time_step, lambda_max);
+      archive(cycling, advancing_now, advancing_next, level_step_to);
+      archive(level_weight, subcycling_work_int, subcycling_work_ext);
     }
 
 

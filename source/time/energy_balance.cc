@@ -32,16 +32,25 @@ namespace Spall
         // w = (h_prev / 2) / step_to, and v^{n-1/2} recovered from the
         // update, ((v^{n+1/2} - dv) / d2 - step_to a^n) / d1. The dense
         // pass takes dv = 0; constrained nodes are corrected sparsely below.
-        const double w        = step_to > 0 ? 0.5 * h_prev / step_to : 1.0;
-        auto         previous = [&](const unsigned int            i,
+        // With subcycling (no damping) each node has its level's step and
+        // weight; a node that does not advance at t^n has v^{n-1/2} =
+        // v^{n+1/2}.
+        const double w_0 = step_to > 0 ? 0.5 * h_prev / step_to : 1.0;
+        auto         w   = [&](const unsigned int i) {
+          return top == 0 ? w_0 : level_weight[level[i]];
+        };
+        auto previous = [&](const unsigned int            i,
                             const dealii::Tensor<1, dim> &correction) {
+          if (top > 0)
+            return dealii::Tensor<1, dim>(v[i] - correction -
+                                          level_step_to[level[i]] * a[i]);
           return ((v[i] - correction) / d2 - step_to * a[i]) / d1;
         };
         energy.kinetic = deterministic_sum(
           n,
           [&](const unsigned int i) {
             const dealii::Tensor<1, dim> vm = previous(i, {});
-            return 0.5 * m[i] * (vm + w * (v[i] - vm)).norm_square();
+            return 0.5 * m[i] * (vm + w(i) * (v[i] - vm)).norm_square();
           },
           communicator);
         // The speed guard's pass over the velocities v^{n+1/2}.
@@ -100,8 +109,8 @@ namespace Spall
             const dealii::Tensor<1, dim> vm_approx = previous(i, {});
             const dealii::Tensor<1, dim> vm_exact  = previous(i, dv[i]);
             local[2] += 0.5 * m[i] *
-                        ((vm_exact + w * (v[i] - vm_exact)).norm_square() -
-                         (vm_approx + w * (v[i] - vm_approx)).norm_square());
+                        ((vm_exact + w(i) * (v[i] - vm_exact)).norm_square() -
+                         (vm_approx + w(i) * (v[i] - vm_approx)).norm_square());
             // Reaction r^n = M dv / step_to, its work over (du^{n-1/2} +
             // du^{n+1/2}) / 2, split between t^n and t^{n+1}.
             if (step_to > 0)
@@ -123,6 +132,31 @@ namespace Spall
         energy.kinetic += local[2];
         energy.external_work += local[3];
         pending_reaction_work += local[4];
+
+        // Subcycling, between a node's updates: the second half of its
+        // work so far, (u^n - u^last) . f_held / 2, booked for this level
+        // only (complete_subcycled_step() takes it back), so that the
+        // balance of a level between a cycle's ends is not short by it.
+        if (top > 0 && cycling && advancing_now < top)
+          {
+            auto half = [&](const unsigned int i, const Vector &f) {
+              const unsigned int k = time.step % (1u << level[i]);
+              return k == 0 ? 0.0 : 0.5 * k * time.h_prev * (v[i] * f[i]);
+            };
+            subcycling_work_int = deterministic_sum(
+              n,
+              [&](const unsigned int i) { return half(i, f_int); },
+              communicator);
+            subcycling_work_ext =
+              has_external
+                ? deterministic_sum(
+                    n,
+                    [&](const unsigned int i) { return half(i, f_ext); },
+                    communicator)
+                : 0.0;
+            energy.internal_work -= subcycling_work_int;
+            energy.external_work += subcycling_work_ext;
+          }
       }
 
       const double total = energy.kinetic + energy.internal_work +

@@ -110,6 +110,23 @@ namespace Spall
                           "-c m v), for dynamic relaxation towards a static "
                           "state. Its dissipated work enters the energy "
                           "balance. Units: 1/s.");
+        prm.declare_entry(
+          "Subcycling",
+          "false",
+          dealii::Patterns::Bool(),
+          "Advance the FE cells in groups by their own stable step: a cell "
+          "whose size over its wave speed is 2^k times the smallest cell's "
+          "takes steps of 2^k times the global step (k up to Subcycling "
+          "levels); particles, the overlap band, the cells next to it and "
+          "the nodes a projectile can touch stay on the global step. Pays on "
+          "graded far fields; the energy balance holds to second order at "
+          "the end of each cycle of 2^k steps (doc/theory.md, "
+          "\"Subcycling\"). Not with Time/Mass damping.");
+        prm.declare_entry("Subcycling levels",
+                          "3",
+                          dealii::Patterns::Integer(1, 6),
+                          "With Subcycling: the largest cell step is 2^this "
+                          "times the global step.");
         prm.declare_entry("Eigenvalue iterations",
                           "40",
                           dealii::Patterns::Integer(1, 10000),
@@ -147,6 +164,14 @@ namespace Spall
           "is not a speed: give a non-negative number of m/s (0 disables "
                      "the guard), or leave it empty for the automatic limit");
         eigenvalue_iterations = prm.get_integer("Eigenvalue iterations");
+        subcycling_levels =
+          prm.get_bool("Subcycling") ? prm.get_integer("Subcycling levels") : 0;
+        if (subcycling_levels > 0 && mass_damping > 0)
+          throw InputError("Time/Subcycling",
+                           "subcycling does not take mass damping (Time/Mass "
+                           "damping = " +
+                             std::to_string(mass_damping) +
+                             " 1/s); set one of them off");
       }
       prm.leave_subsection();
     }

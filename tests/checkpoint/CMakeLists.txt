@@ -49,6 +49,14 @@ spall_resume_test(interrupted_write_3d_coupled_impact interrupted-write
   --set "Time/End time=1.5e-4" --set "Checkpoint/Step interval=15"
   --set "Output/Write particles=false" --set "Output/Write FE mesh=false")
 
+# Subcycling: checkpoints every 75 steps, mid-cycle (cycles of 4 steps),
+# hold the nodes' held forces, the cycling and the levels' steps (the graded
+# beam, coupled, 3,000 steps).
+spall_resume_test(killed_subcycling killed
+  --scene ${CMAKE_SOURCE_DIR}/parameter_files/free-vibration-coupled-graded.prm
+  --set "Time/Maximum number of steps=3000" --set "Checkpoint/Step interval=75"
+  --set "Output/Write particles=false" --set "Output/Write FE mesh=false")
+
 # Distributed FE on 2 MPI ranks: a file per rank, killed and resumed (the
 # wave bar as pure FE, 902 steps, a checkpoint every 10).
 spall_resume_test(killed_fe_two_ranks killed --mpi 2

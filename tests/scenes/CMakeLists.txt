@@ -706,6 +706,13 @@ add_test(NAME cli/mpi_fe_ranks_reduced
     ${CMAKE_SOURCE_DIR}/parameter_files/wave-bar-coupled.prm
     FE/Integration=reduced)
 set_tests_properties(cli/mpi_fe_ranks_reduced PROPERTIES LABELS cli TIMEOUT 300)
+# Subcycling on 2 ranks: the levels of the ghost nodes come from their
+# owners, the cells of each level are the same on 1 and 2 ranks.
+add_test(NAME cli/mpi_fe_ranks_subcycling
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_mpi.sh ${BIN}
+    ${CMAKE_SOURCE_DIR}/parameter_files/free-vibration-coupled-graded.prm
+    "Time/Maximum number of steps=2000")
+set_tests_properties(cli/mpi_fe_ranks_subcycling PROPERTIES LABELS cli TIMEOUT 300)
 # spall compare: the scene run with Discretization = coupled, efg and fe,
 # each into <Output directory>/<discretization>/, and a table of the three.
 # compare_bar.prm is a 480-cell coupled bar (about 100 steps each); the awk

@@ -144,6 +144,12 @@ namespace Spall
       {
         return resultant;
       }
+      /** The nodes the contact force acted on at the last call. */
+      const std::vector<index_type> &
+      touched_nodes() const
+      {
+        return touched;
+      }
       /** Target points in contact at the last call. */
       unsigned int
       n_active() const

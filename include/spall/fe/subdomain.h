@@ -84,6 +84,39 @@ namespace Spall
        */
       void set_zone(std::function<bool(const dealii::Point<dim> &)> in_zone);
 
+      /**
+       * Subcycling (Time/Subcycling, doc/theory.md "Subcycling"): call
+       * before setup(). A cell's level k is the largest with 2^k times the
+       * smallest cell's stable-step estimate (its size over its wave speed)
+       * below its own, at most @p max_level; a cell with energy weight
+       * below 1 (the overlap band) or for whose centre and diameter
+       * @p on_global_step is true is on level 0. A node takes the level of the
+       * finest cell around it and advances every 2^level global steps; the
+       * cells are batched by the finest level of their nodes and evaluated that
+       * often. If the rest of the model (the particles) has a largest
+       * eigenvalue of M^-1 K, @p reference_eigenvalue (1/s^2), 4^j times the
+       * far field's, the global step is the particles' and every level not on
+       * the global step is raised by j.
+       */
+      void set_subcycling(const unsigned int          max_level,
+                          std::function<bool(const dealii::Point<dim> &,
+                                             double)> on_global_step       = {},
+                          const double                reference_eigenvalue = 0);
+
+      /**
+       * The subcycling level of each owned node (empty without
+       * subcycling), after setup().
+       */
+      const std::vector<unsigned char> &node_levels() const;
+
+      /** The largest level of any node over all ranks (0 without
+       * subcycling). */
+      unsigned int top_level() const;
+
+      /** The number of cells on each level, over all ranks (each cell
+       * counted at the level its batch is evaluated on). Collective. */
+      std::vector<std::size_t> cells_per_level() const;
+
       /** The materials of the cells. */
       const Material::Library &materials() const;
 
@@ -123,12 +156,17 @@ namespace Spall
       /**
        * Internal force (applied-force sign) at the owned nodes for the
        * owned nodal displacements @p u, after a material update over @p dt.
-       * With @p probe the material state is left unchanged. Collective.
+       * With @p probe the material state is left unchanged. With
+       * subcycling, only the cells evaluated on levels up to @p level
+       * (each over 2^its level times @p dt) and only the forces of the
+       * nodes on those levels (the others keep what @p force holds).
+       * Collective.
        */
       void compute_forces(const dealii::Tensor<1, dim> *u,
                           const double                  dt,
                           dealii::Tensor<1, dim>       *force,
-                          const bool                    probe = false);
+                          const bool                    probe = false,
+                          const unsigned int            level = 255);
 
       /**
        * Largest current material wave speed (over all ranks). Units: m/s.

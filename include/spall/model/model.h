@@ -77,6 +77,9 @@ namespace Spall
     Fracture::Parameters fracture;
     /** Directory of the scene file, for relative mesh paths. */
     std::string scene_directory;
+    /** The largest subcycling level of the FE cells (Time/Subcycling
+     * levels, Time::Parameters owns the entry); 0: no subcycling. */
+    unsigned int subcycling_levels = 0;
 
     /**
      * Parse the entries of a scene of dimension @p dim (its discretisation
@@ -199,11 +202,38 @@ namespace Spall
      * over @p dt (state unchanged with @p probe). Returns the
      * stabilisation energy. Collective.
      */
-    double
-    compute_forces(const double dt, Vector &force, const bool probe = false);
+    double compute_forces(const double       dt,
+                          Vector            &force,
+                          const bool         probe = false,
+                          const unsigned int level = 255);
 
-    /** Largest eigenvalue of M^-1 K by power iteration. Collective. */
-    double max_eigenvalue_estimate(const unsigned int iterations);
+    /**
+     * Subcycling: the level of each node (0 for particles and the
+     * projectile; a node advances every 2^level steps) and the largest
+     * level over all ranks; empty and 0 without subcycling. With @p level
+     * below top_level(), compute_forces() sets the forces of the nodes on
+     * levels up to @p level only.
+     */
+    const std::vector<unsigned char> &
+    node_levels() const
+    {
+      return node_level;
+    }
+    unsigned int
+    top_level() const
+    {
+      return fe_domain ? fe_domain->top_level() : 0;
+    }
+    /** The FE cells of each subcycling level, over all ranks. Collective. */
+    std::vector<std::size_t> cells_per_level() const;
+
+    /**
+     * Largest eigenvalue of M^-1 K by power iteration. With @p min_level >
+     * 0 (subcycling), of the nodes on that level and above, the others
+     * fixed. Collective.
+     */
+    double max_eigenvalue_estimate(const unsigned int iterations,
+                                   const unsigned int min_level = 0);
 
     /**
      * Largest material wave speed. Units: m/s. Collective. If @p where is
@@ -377,6 +407,12 @@ namespace Spall
     /** Boundary conditions on both sides, the coupling ties, and the
      * projectile's prescribed path. */
     void create_constraints();
+    /** Subcycling: node_level, and that no coupling row ties a node that
+     * does not advance at every step (InputError). */
+    void check_subcycling();
+    /** Subcycling: the largest eigenvalue of M^-1 K of the particles
+     * alone (power iteration), before the far field exists. */
+    double particle_eigenvalue();
     /** The particle slices of u and v into the EFG subdomain. */
     void copy_particle_slices();
     /**
@@ -431,7 +467,9 @@ namespace Spall
     /** The projectile's velocity, for a prescribed path. */
     std::unique_ptr<dealii::Function<dim>> projectile_path;
 
-    std::vector<double>             lumped_mass;
+    std::vector<double> lumped_mass;
+    /** Subcycling level of each node (node_levels()). */
+    std::vector<unsigned char>      node_level;
     std::vector<dealii::Point<dim>> positions;
     std::vector<double>             spacing;
     /** bounding_box(). */

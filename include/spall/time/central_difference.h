@@ -90,7 +90,10 @@ namespace Spall
        * eigenvalue omega^2 of M^-1 K (power iteration) and the damping
        * ratio xi of the highest mode; the step in use is the safety factor
        * times it, or the fixed step. Throws InputError if the estimate
-       * fails or the fixed step is above the stable one.
+       * fails or the fixed step is above the stable one. With subcycling,
+       * the step is also at most the safety factor times the stable step
+       * of the nodes of level l (the finer ones held) over 2^l, for each
+       * level l (a fixed step above it is refused).
        */
       void choose_time_step();
 
@@ -169,6 +172,9 @@ namespace Spall
       }
       /** The stable step and the eigenvalue it came from (1/s^2). */
       double stable_time_step = 0, lambda_max = 0;
+      /** Subcycling: the stable step of the nodes of each level 1, 2, ...
+       * (those below held), by power iteration. Units: s. */
+      std::vector<double> subcycling_stable_steps;
       /** The speed limit in force (m/s; 0: none), set by start(). */
       double
       speed_limit() const
@@ -230,6 +236,42 @@ namespace Spall
       std::vector<double> later;
       /** First halves of the step's internal and external work. */
       double work_int = 0, work_ext = 0;
+
+      /**
+       * Subcycling (Time/Subcycling, doc/theory.md "Subcycling"): node i
+       * advances every 2^level[i] steps, at the steps that 2^level[i]
+       * divides, with the velocity update v += (H_prev + H) / 2 a and its
+       * own force, held (and its work counted with it) in between; its
+       * displacement moves with its velocity at every step, so the
+       * cells around it see it on its straight path. The loop cycles while
+       * a whole cycle of 2^top steps fits before the end; from the cycle
+       * that does not, every node takes every step, so that the run ends
+       * with all nodes at t^n.
+       */
+      std::vector<unsigned char> level;
+      unsigned int               top     = 0;
+      bool                       cycling = false;
+      /** The highest level that advances at t^n, and at t^{n+1}. */
+      unsigned int advancing_now = 0, advancing_next = 0;
+      /** Per level, at t^n: the velocity update's step (0: the level does
+       * not advance), the weight of v^n between v^{n-1/2} and v^{n+1/2}. */
+      std::vector<double> level_step_to, level_weight;
+      /** External forces of t^{n+1} before the advancing nodes take them. */
+      Vector f_ext_new;
+      /** The provisional second halves of the internal and external work
+       * of the nodes between their updates, booked at this level. */
+      double subcycling_work_int = 0, subcycling_work_ext = 0;
+
+      /** complete_step() with subcycling. */
+      void complete_subcycled_step();
+      /** The highest level that advances at step @p n while cycling. */
+      unsigned int advancing_at(const unsigned int n) const;
+      /** Whether node @p i advances at t^n. */
+      bool
+      advances_now(const unsigned int i) const
+      {
+        return top == 0 || level[i] <= advancing_now;
+      }
     };
   } // namespace Time
 } // namespace Spall

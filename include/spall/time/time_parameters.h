@@ -27,6 +27,12 @@ namespace Spall
       /** Guard: no node may move faster. Units: m/s. Negative: automatic
        * (automatic_speed_limit()), 0: off. */
       double speed_limit = -1;
+      /**
+       * Subcycling (doc/theory.md, "Subcycling"): the FE cells advance in
+       * groups by their own stable step, powers of two of the global step
+       * up to 2^subcycling_levels; 0: off (every node takes every step).
+       */
+      unsigned int subcycling_levels = 0;
 
       /**
        * The automatic speed limit: the larger of 3 times the fastest node
