@@ -35,6 +35,15 @@ namespace Spall
         gravity = *gravity_acceleration;
       time.end_time  = parameters.end_time;
       time.max_steps = parameters.max_steps;
+      // Subcycling: the levels are the model's (a resumed loop, which
+      // skips start(), needs them as much).
+      top   = model.top_level();
+      level = model.node_levels();
+      AssertThrow(top == 0 || level.size() == model.n_nodes(),
+                  dealii::ExcInternalError());
+      level_step_to.assign(top + 1, 0.0);
+      level_weight.assign(top + 1, 1.0);
+      advancing_now = advancing_next = top;
     }
 
 
@@ -139,12 +148,7 @@ namespace Spall
       f_int.resize(n);
       a.resize(n);
       dv.resize(n);
-      top   = model.top_level();
-      level = model.node_levels();
-      AssertThrow(top == 0 || level.size() == n, dealii::ExcInternalError());
-      cycling = top > 0;
-      level_step_to.assign(top + 1, 0.0);
-      level_weight.assign(top + 1, 1.0);
+      cycling       = top > 0;
       advancing_now = advancing_next = top;
       {
         dealii::TimerOutput::Scope scope(timer, "internal forces");
