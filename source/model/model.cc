@@ -1376,7 +1376,7 @@ namespace Spall
         << n_coupling_constraints << " coupling constraints";
     s << "; volume " << total_volume() << " m^3, "
       << velocity_constraints.n_constraints() << " velocity constraints";
-    if (parameters.subcycling_levels > 0)
+    if (parameters.subcycling_levels > 0 && fe_domain)
       {
         const std::vector<std::size_t> count = cells_per_level();
         s << "; subcycling: FE cells advancing every";

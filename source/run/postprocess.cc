@@ -348,7 +348,7 @@ namespace Spall
                 static_cast<unsigned long long>(
                   model->fe() ? dim * model->fe()->n_global_nodes() : 0));
     summary.set("n_band_cells", model->n_band_cells());
-    if (time_parameters.subcycling_levels > 0)
+    if (time_parameters.subcycling_levels > 0 && model->fe())
       {
         // The FE cells by the number of steps between their evaluations
         // (1, 2, 4, ...), and whether the loop cycled (until the last
