@@ -41,8 +41,8 @@ refused row is written too), and writes into ./interface_reflection-smoke
 unless --output says otherwise: every line of the script, so that it cannot
 rot, in about ten runs of a few seconds.
 """
-import argparse, concurrent.futures, csv, json, math, os, subprocess, sys, tempfile
-from spall_csv import read_csv, interpolate  # noqa: E402
+import argparse, concurrent.futures, json, math, os, subprocess, tempfile
+from spall_csv import read_csv, interpolate, write_csv  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, '..'))
@@ -289,11 +289,7 @@ def main():
     fields = ['study', 'dim', 'sizes', 'width', 'dilation', 'T', 'reflection', 'fe_tail',
               'arrival_error', 'fe_arrival_error', 'n_particles', 'n_band_cells',
               'dt_coupled', 'dt_fe']
-    with open(base + '.csv', 'w', newline='') as f:
-        w = csv.writer(f)
-        w.writerow(fields)
-        for r in rows:
-            w.writerow([('%.6g' % r[k]) if isinstance(r[k], float) else r[k] for k in fields])
+    write_csv(base + '.csv', fields, rows)
     md = ['| study | dim | c T / h | band / h | dilation | band cells | reflected energy [%] '
           '| FE-only tail [%] | arrival error coupled [%] | arrival error FE [%] |',
           '|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|']

@@ -44,8 +44,8 @@ counterpart: a ball zone of radius 0.2 m in a 1.7 x 1 x 1 m block.
 'Coupling/Overlap width=0.05'), so one thing can be varied at a time; the FE
 reference does not depend on them. Each run takes 10-40 s on one thread.
 """
-import argparse, csv, json, math, os, subprocess, sys, tempfile
-from spall_csv import read_csv, interpolate  # noqa: E402
+import argparse, csv, math, os, tempfile
+from spall_csv import read_csv, interpolate, run_spall  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, '..'))
@@ -165,12 +165,8 @@ def run(binary, scratch, case, disc, extra, label):
         x for x in GEOMETRY['sets'] if disc == 'coupled' or x.startswith('Geometry/')] + extra
     for s in sets:
         args += ['--set', s]
-    p = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    if p.returncode != 0:
-        raise RuntimeError('spall failed (%d) for %s:\n%s\n%s'
-                           % (p.returncode, name, ' '.join(args), p.stdout[-3000:]))
+    _, summary = run_spall(args, out, name)
     probes = read_csv(os.path.join(out, 'probes.csv'))
-    summary = json.load(open(os.path.join(out, 'summary.json')))
     result = {'probes': probes, 'summary': summary}
     if disc == 'fe':
         FE_CACHE[(case.wave, case.angle, case.sizes, H, tuple(GEOMETRY['sets']))] = result

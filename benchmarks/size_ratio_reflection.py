@@ -29,8 +29,8 @@ Writes <output>/size_ratio_reflection.{csv,md} (-3d.{csv,md} with --dim 3). --sm
 benchmarks/size_ratio_reflection) runs k = 1, 2 at 10 sizes into
 ./size_ratio_reflection-smoke. Each 2D run takes a second or two.
 """
-import argparse, csv, json, math, os, subprocess, sys, tempfile
-from spall_csv import read_csv  # noqa: E402
+import argparse, math, os, tempfile
+from spall_csv import read_csv, run_spall, write_csv  # noqa: E402
 # The same scene, window and arrival as the equal-size study.
 from interface_reflection import window_energy, arrival  # noqa: E402
 
@@ -72,12 +72,8 @@ def run(binary, scratch, dim, disc, H, k, sizes):
     else:
         args += ['--set', 'Geometry/Box/Upper corner=2.0, %g' % (2 * H),
                  '--set', 'Output/Probe points=0.4, %g; 1.4, %g' % (H, H)]
-    p = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    if p.returncode != 0:
-        raise RuntimeError('spall failed (%d) for %s:\n%s\n%s'
-                           % (p.returncode, name, ' '.join(args), p.stdout[-3000:]))
+    _, summary = run_spall(args, out, name)
     probes = read_csv(os.path.join(out, 'probes.csv'))
-    summary = json.load(open(os.path.join(out, 'summary.json')))
     return {'t': probes['time'], 'vA': probes['p0_vx'], 'sB': probes['p1_sxx'],
             'n_particles': summary['n_particles'], 'n_fe_cells': summary['n_fe_cells'],
             'dt': summary['time_step'], 'steps': summary['n_steps'],
@@ -134,11 +130,7 @@ def main():
     os.makedirs(a.output, exist_ok=True)
     base = os.path.join(a.output, 'size_ratio_reflection' + ('-3d' if a.dim == 3 else ''))
     fields = list(rows[0].keys())
-    with open(base + '.csv', 'w', newline='') as f:
-        w = csv.writer(f)
-        w.writerow(fields)
-        for r in rows:
-            w.writerow([('%.6g' % r[k]) if isinstance(r[k], float) else r[k] for k in fields])
+    write_csv(base + '.csv', fields, rows)
     md = ['| dim | FE cells per pulse | H / h | particles | reflected energy [%] '
           '| arrival error [%] (FE) | transmitted peak vs FE [%] | step / FE step |',
           '|---:|---:|---:|---:|---:|---:|---:|---:|']

@@ -1,6 +1,10 @@
-"""What the benchmark scripts share: reading Spall's CSV files and
-interpolating a history (one copy, imported from the scripts' folder)."""
+"""What the benchmark scripts share: running spall, reading and writing
+CSV files and interpolating a history (one copy, imported from the
+scripts' folder)."""
 import csv
+import json
+import os
+import subprocess
 
 
 def read_csv(filename):
@@ -36,3 +40,28 @@ def interpolate(t, f, x):
         return f[-1]
     a = (x - t[k - 1]) / (t[k] - t[k - 1])
     return (1 - a) * f[k - 1] + a * f[k]
+
+
+def run_spall(args, out, name=None):
+    """Run the command @p args (a spall run writing into @p out); raise
+    RuntimeError with the command and its output if it fails. Returns its
+    output (stdout and stderr) and the parsed <out>/summary.json."""
+    p = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                       text=True)
+    if p.returncode != 0:
+        raise RuntimeError('spall failed (%d) for %s:\n%s\n%s'
+                           % (p.returncode, name or out, ' '.join(args),
+                              p.stdout[-3000:]))
+    with open(os.path.join(out, 'summary.json')) as f:
+        return p.stdout, json.load(f)
+
+
+def write_csv(filename, fields, rows):
+    """The columns @p fields of the dicts @p rows into @p filename, floats
+    with 6 significant digits."""
+    with open(filename, 'w', newline='') as f:
+        w = csv.writer(f)
+        w.writerow(fields)
+        for r in rows:
+            w.writerow([('%.6g' % r[k]) if isinstance(r[k], float) else r[k]
+                        for k in fields])

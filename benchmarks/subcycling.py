@@ -36,8 +36,8 @@ Writes <output>/subcycling.{md,json} and, with matplotlib,
 benchmarks/subcycling) runs 400 steps of the beam and 10 of the slab, one
 round, into ./subcycling-smoke.
 """
-import argparse, json, os, re, statistics, subprocess, sys, tempfile
-from spall_csv import read_csv, interpolate  # noqa: E402
+import argparse, json, os, re, statistics, sys, tempfile
+from spall_csv import read_csv, interpolate, run_spall  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, '..'))
@@ -52,18 +52,12 @@ HANCHAK_SET = ['FE/Integration=reduced', 'Geometry/Mesh/Mesh size=0.012',
 
 
 def spall(args, out):
-    """Run spall with @p args; its output, summary.json in @p out and the
-    cells per level of its banner."""
-    p = subprocess.run(args, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit('benchmarks/subcycling.py: %s failed (%d):\n%s%s'
-                 % (' '.join(args), p.returncode, p.stdout[-2000:],
-                    p.stderr[-2000:]))
-    with open(os.path.join(out, 'summary.json')) as f:
-        summary = json.load(f)
+    """Run spall with @p args into @p out; its output, summary.json and
+    the cells per level of its banner."""
+    stdout, summary = run_spall(args, out)
     levels = re.search(r'subcycling: FE cells advancing every ([^\n]*)',
-                       p.stdout)
-    return p, summary, levels
+                       stdout)
+    return stdout, summary, levels
 
 
 def run(binary, scratch, name, disc, subcycling, steps, threads, extra=()):

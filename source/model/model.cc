@@ -81,6 +81,93 @@ namespace Spall
         cloud.face_point.empty() ? cloud.position : cloud.face_point;
       return dealii::BoundingBox<dim>(points);
     }
+    /**
+     * The largest eigenvalue of M^-1 K by power iteration (@p iterations
+     * steps) of the nodes at @p x with spacings @p h and masses @p m; K z
+     * from @p force (the internal force for a displacement increment,
+     * probing). The start is a checkerboard on the node spacing in every
+     * component (close to the highest mode of a lattice): nodes for which
+     * @p on_vertex holds sit on the lattice points (FE vertices), the
+     * others at the cell centres (particles); nodes for which @p held
+     * holds stay at 0. Collective over @p communicator.
+     */
+    template <int dim>
+    double
+    power_iteration(
+      const std::vector<dealii::Point<dim>>   &x,
+      const std::vector<double>               &h,
+      const std::vector<double>               &m,
+      const std::function<bool(unsigned int)> &on_vertex,
+      const std::function<bool(unsigned int)> &held,
+      const std::function<void(const std::vector<dealii::Tensor<1, dim>> &,
+                               std::vector<dealii::Tensor<1, dim>> &)> &force,
+      const unsigned int iterations,
+      const MPI_Comm     communicator)
+    {
+      using dealii::Utilities::MPI::max;
+      using dealii::Utilities::MPI::min;
+      using dealii::Utilities::MPI::sum;
+      using Vector         = std::vector<dealii::Tensor<1, dim>>;
+      const unsigned int n = x.size();
+      Vector             z(n);
+      double             h_min = std::numeric_limits<double>::max();
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          long parity = 0;
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              const double s = x[i][d] / h[i];
+              parity +=
+                on_vertex(i) ? std::lround(s) : std::lround(std::floor(s));
+            }
+          // The perturbation depends on the position only, so that the
+          // estimate does not depend on the numbering (nor on the ranks).
+          double phase = 1.0;
+          for (unsigned int d = 0; d < dim; ++d)
+            phase += (7.1 + 3.3 * d) * x[i][d] / h[i];
+          for (unsigned int d = 0; d < dim; ++d)
+            z[i][d] = ((parity + d) % 2 == 0 ? 1.0 : -1.0) *
+                      (1.0 + 0.1 * std::sin(phase + d));
+          if (held(i))
+            z[i] = dealii::Tensor<1, dim>();
+          h_min = std::min(h_min, h[i]);
+        }
+      h_min = min(h_min, communicator);
+
+      Vector dz(n), f0, f1;
+      force(dz, f0);
+      double lambda = 0;
+      for (unsigned int it = 0; it < iterations; ++it)
+        {
+          double zmax = 0;
+          for (const auto &zi : z)
+            zmax = std::max(zmax, zi.norm());
+          zmax                 = max(zmax, communicator);
+          const double epsilon = 1e-7 * h_min / zmax;
+          for (unsigned int i = 0; i < n; ++i)
+            dz[i] = epsilon * z[i];
+          force(dz, f1);
+          double zKz = 0, zMz = 0, norm = 0;
+          for (unsigned int i = 0; i < n; ++i)
+            {
+              const dealii::Tensor<1, dim> Kz = -(f1[i] - f0[i]) / epsilon;
+              zKz += z[i] * Kz;
+              zMz += m[i] * z[i].norm_square();
+              z[i] = held(i) ? dealii::Tensor<1, dim>() : Kz / m[i];
+              norm = std::max(norm, z[i].norm());
+            }
+          zKz  = sum(zKz, communicator);
+          zMz  = sum(zMz, communicator);
+          norm = max(norm, communicator);
+          if (zMz > 0)
+            lambda = std::max(lambda, zKz / zMz);
+          if (!(norm > 0))
+            break;
+          for (auto &zi : z)
+            zi /= norm;
+        }
+      return lambda;
+    }
   } // namespace
 
 
@@ -954,60 +1041,20 @@ namespace Spall
   double
   Model<dim>::particle_eigenvalue()
   {
-    // Power iteration on the particles alone (free where the far field
-    // will be), from a checkerboard on their lattice.
-    const auto        &cloud = particle_domain->particles();
-    const auto        &m     = particle_domain->mass();
-    const unsigned int n     = particle_domain->n_particles();
-    Vector             z(n), u(n), f0(n), f1(n);
-    double             h_min = std::numeric_limits<double>::max();
-    for (unsigned int i = 0; i < n; ++i)
-      {
-        long   parity = 0;
-        double phase  = 1.0;
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            const double s = cloud.position[i][d] / cloud.spacing[i];
-            parity += std::lround(std::floor(s));
-            phase += (7.1 + 3.3 * d) * s;
-          }
-        for (unsigned int d = 0; d < dim; ++d)
-          z[i][d] = ((parity + d) % 2 == 0 ? 1.0 : -1.0) *
-                    (1.0 + 0.1 * std::sin(phase + d));
-        h_min = std::min(h_min, cloud.spacing[i]);
-      }
-    particle_domain->compute_forces(u.data(), 0.0, f0.data(), true);
-    double lambda = 0;
-    for (unsigned int it = 0; it < 40; ++it)
-      {
-        double zmax = 0;
-        for (const auto &zi : z)
-          zmax = std::max(zmax, zi.norm());
-        if (!(zmax > 0))
-          break;
-        const double epsilon = 1e-7 * h_min / zmax;
-        for (unsigned int i = 0; i < n; ++i)
-          u[i] = epsilon * z[i];
-        particle_domain->compute_forces(u.data(), 0.0, f1.data(), true);
-        double zKz = 0, zMz = 0;
-        for (unsigned int i = 0; i < n; ++i)
-          {
-            const dealii::Tensor<1, dim> Kz = -(f1[i] - f0[i]) / epsilon;
-            zKz += z[i] * Kz;
-            zMz += m[i] * z[i].norm_square();
-            z[i] = Kz / m[i];
-          }
-        if (zMz > 0)
-          lambda = std::max(lambda, zKz / zMz);
-        double norm = 0;
-        for (const auto &zi : z)
-          norm = std::max(norm, zi.norm());
-        if (!(norm > 0))
-          break;
-        for (auto &zi : z)
-          zi /= norm;
-      }
-    return lambda;
+    // The particles alone, free where the far field will be.
+    const auto &cloud = particle_domain->particles();
+    return power_iteration<dim>(
+      cloud.position,
+      cloud.spacing,
+      particle_domain->mass(),
+      [](const unsigned int) { return false; },
+      [](const unsigned int) { return false; },
+      [&](const Vector &dz, Vector &f) {
+        f.resize(dz.size());
+        particle_domain->compute_forces(dz.data(), 0.0, f.data(), true);
+      },
+      40,
+      communicator);
   }
 
 
@@ -1173,75 +1220,24 @@ namespace Spall
   Model<dim>::max_eigenvalue_estimate(const unsigned int iterations,
                                       const unsigned int min_level)
   {
-    using dealii::Utilities::MPI::max;
-    using dealii::Utilities::MPI::min;
-    using dealii::Utilities::MPI::sum;
-    const unsigned int n = n_nodes();
-    // Start from a checkerboard on the node spacing (close to the highest
-    // mode of a lattice) in every component: FE vertices sit on the
-    // lattice points, particles at the cell centres.
-    Vector z(n);
-    double h_min = std::numeric_limits<double>::max();
-    for (unsigned int i = 0; i < n; ++i)
-      {
-        long parity = 0;
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            const double s = positions[i][d] / spacing[i];
-            parity +=
-              i < n_fe_nodes ? std::lround(s) : std::lround(std::floor(s));
-          }
-        // The perturbation depends on the position only, so that the
-        // estimate does not depend on the numbering (nor on the ranks).
-        double phase = 1.0;
-        for (unsigned int d = 0; d < dim; ++d)
-          phase += (7.1 + 3.3 * d) * positions[i][d] / spacing[i];
-        for (unsigned int d = 0; d < dim; ++d)
-          z[i][d] = ((parity + d) % 2 == 0 ? 1.0 : -1.0) *
-                    (1.0 + 0.1 * std::sin(phase + d));
-        // Subcycling: the nodes of levels min_level and up, the others
-        // held (fixed) as they are while those advance.
-        if (min_level > 0 && node_level[i] < min_level)
-          z[i] = dealii::Tensor<1, dim>();
-        h_min = std::min(h_min, spacing[i]);
-      }
-    h_min = min(h_min, communicator);
-
-    const Vector u0 = displacement;
-    Vector       f0, f1;
-    compute_forces(0.0, f0, true);
-    double lambda = 0;
-    for (unsigned int it = 0; it < iterations; ++it)
-      {
-        double zmax = 0;
-        for (const auto &zi : z)
-          zmax = std::max(zmax, zi.norm());
-        zmax                 = max(zmax, communicator);
-        const double epsilon = 1e-7 * h_min / zmax;
-        for (unsigned int i = 0; i < n; ++i)
-          displacement[i] = u0[i] + epsilon * z[i];
-        compute_forces(0.0, f1, true);
-        double zKz = 0, zMz = 0, norm = 0;
-        for (unsigned int i = 0; i < n; ++i)
-          {
-            const dealii::Tensor<1, dim> Kz = -(f1[i] - f0[i]) / epsilon;
-            zKz += z[i] * Kz;
-            zMz += lumped_mass[i] * z[i].norm_square();
-            z[i] = min_level > 0 && node_level[i] < min_level
-                     ? dealii::Tensor<1, dim>()
-                     : Kz / lumped_mass[i];
-            norm = std::max(norm, z[i].norm());
-          }
-        zKz  = sum(zKz, communicator);
-        zMz  = sum(zMz, communicator);
-        norm = max(norm, communicator);
-        if (zMz > 0)
-          lambda = std::max(lambda, zKz / zMz);
-        if (!(norm > 0))
-          break;
-        for (auto &zi : z)
-          zi /= norm;
-      }
+    // Subcycling: the nodes of levels min_level and up, the others held
+    // (fixed) as they are while those advance.
+    const Vector u0     = displacement;
+    const double lambda = power_iteration<dim>(
+      positions,
+      spacing,
+      lumped_mass,
+      [this](const unsigned int i) { return i < n_fe_nodes; },
+      [&](const unsigned int i) {
+        return min_level > 0 && node_level[i] < min_level;
+      },
+      [&](const Vector &dz, Vector &f) {
+        for (unsigned int i = 0; i < dz.size(); ++i)
+          displacement[i] = u0[i] + dz[i];
+        compute_forces(0.0, f, true);
+      },
+      iterations,
+      communicator);
     displacement = u0;
     return lambda;
   }

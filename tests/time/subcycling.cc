@@ -219,7 +219,9 @@ TEST(Subcycling, CheckedLevelsStayStable)
   ASSERT_EQ(result.status, "completed") << result.message;
   const auto s = SpallTest::read_csv(dir + "/statistics.csv");
   // After the first 10 steps, as the energy guard: before, the load has
-  // only begun and the energies are the staggered start's.
+  // only begun and the energies are the staggered start's. Measured 0.62 %
+  // (at a level between a cycle's ends); with the levels unchecked the run
+  // fails at step 110.
   double error = 0;
   for (unsigned int k = 0; k < s.at("step").size(); ++k)
     if (s.at("step")[k] > 10)

@@ -266,12 +266,6 @@ namespace Spall
       void complete_subcycled_step();
       /** The highest level that advances at step @p n while cycling. */
       unsigned int advancing_at(const unsigned int n) const;
-      /** Whether node @p i advances at t^n. */
-      bool
-      advances_now(const unsigned int i) const
-      {
-        return top == 0 || level[i] <= advancing_now;
-      }
     };
   } // namespace Time
 } // namespace Spall
