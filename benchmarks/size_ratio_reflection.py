@@ -29,18 +29,11 @@ Writes <output>/size_ratio_reflection.{csv,md} (-3d.{csv,md} with --dim 3). --sm
 benchmarks/size_ratio_reflection) runs k = 1, 2 at 10 sizes into
 ./size_ratio_reflection-smoke. Each 2D run takes a second or two.
 """
-import argparse, math, os, tempfile
+import argparse, os, tempfile
 from spall_csv import read_csv, run_spall, write_csv  # noqa: E402
-# The same scene, window and arrival as the equal-size study.
-from interface_reflection import window_energy, arrival  # noqa: E402
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.normpath(os.path.join(HERE, '..'))
-SCENE = os.path.join(ROOT, 'parameter_files', 'wave-bar-coupled.prm')
-
-RHO, E, NU, V = 2440.0, 35.7e9, 0.2, 1.0
-C = math.sqrt(E * (1 - NU) / ((1 + NU) * (1 - 2 * NU)) / RHO)
-X_B = 1.4
+# The same scene, material, window and arrival as the equal-size study.
+from interface_reflection import (window_energy, arrival, ROOT, SCENE, C, V,  # noqa: E402
+                                  X_B)
 END_TIME = 5.1e-4
 
 
